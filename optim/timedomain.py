@@ -1,0 +1,159 @@
+"""Time response of the 7-DOF model to a sampled road displacement.
+
+The continuous state-space model of :func:`optim.model.state_space` is
+discretised exactly for a piecewise-linear (first-order hold, default) or
+piecewise-constant (zero-order hold) road between samples with
+:func:`scipy.signal.cont2discrete`, and propagated sample by sample.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Literal
+
+import numpy as np
+from scipy.signal import cont2discrete, dlsim
+
+from ._validate import check_nonnegative, check_positive
+from .errors import InvalidInputError
+from .model import SystemParameters, dof_index, state_space
+
+__all__ = ["TimeResponse", "simulate", "sine_input", "half_sine_bump"]
+
+
+@dataclass(frozen=True, slots=True)
+class TimeResponse:
+    """Response of every DOF to a road signal.
+
+    Attributes
+    ----------
+    time : ndarray, shape (N,), s
+    road : ndarray, shape (N,), m
+    displacement : ndarray, shape (7, N), m
+    velocity : ndarray, shape (7, N), m/s
+    acceleration : ndarray, shape (7, N), m/s^2
+    """
+
+    time: np.ndarray
+    road: np.ndarray
+    displacement: np.ndarray
+    velocity: np.ndarray
+    acceleration: np.ndarray
+
+    def head_acceleration(self) -> np.ndarray:
+        """Vertical head acceleration z5'', m/s^2."""
+        return self.acceleration[dof_index("head")]
+
+
+def _signal(name: str, x: np.ndarray) -> np.ndarray:
+    x = np.asarray(x, dtype=float)
+    if x.ndim != 1 or x.size < 2 or not np.all(np.isfinite(x)):
+        raise InvalidInputError(
+            f"{name}: expected a 1-D array of at least 2 finite samples", field=name)
+    return x
+
+
+def simulate(params: SystemParameters, road: np.ndarray, dt: float,
+             method: Literal["foh", "zoh"] = "foh") -> TimeResponse:
+    """Simulate the model from rest under a sampled road displacement.
+
+    Parameters
+    ----------
+    params : SystemParameters
+    road : array_like, shape (N,), m
+        Road displacement z0 at times ``k * dt``.
+    dt : float, s
+        Sample interval.
+    method : {"foh", "zoh"}
+        Hold between samples: first-order (exact for a piecewise-linear
+        road, default) or zero-order.
+
+    Returns
+    -------
+    TimeResponse
+        Accelerations come from the state equation; the wheel's adds the
+        tyre-damper term ``(c7/m7) z0'`` with ``z0'`` from central
+        differences (zero when ``c7 = 0``).
+    """
+    u = _signal("road", road)
+    dt = check_positive("dt", dt)
+    if method not in ("foh", "zoh"):
+        raise InvalidInputError(f"method: expected 'foh' or 'zoh', got {method!r}",
+                                field="method")
+    ss = state_space(params)
+    Cout = np.vstack([ss.C, ss.Ca])
+    Dout = np.vstack([ss.D, ss.Da])
+    Ad, Bd, Cd, Dd, _ = cont2discrete((ss.A, ss.B, Cout, Dout), dt, method=method)
+    _, y, _ = dlsim((Ad, Bd, Cd, Dd, dt), u[:, None])
+    y = y.T
+    acc = y[14:21].copy()
+    if np.any(ss.feedthrough):
+        acc += ss.feedthrough[:, None] * np.gradient(u, dt)[None, :]
+    t = np.arange(u.size) * dt
+    return TimeResponse(time=t, road=u, displacement=y[:7], velocity=y[7:14],
+                        acceleration=acc)
+
+
+def sine_input(frequency_hz: float, amplitude: float, duration: float, dt: float
+               ) -> tuple[np.ndarray, np.ndarray]:
+    """Sampled sine road ``amplitude * sin(2 pi f t)``.
+
+    Parameters
+    ----------
+    frequency_hz : float, Hz
+    amplitude : float, m
+    duration : float, s
+    dt : float, s
+
+    Returns
+    -------
+    time, road : ndarray, s and m
+    """
+    f = check_positive("frequency_hz", frequency_hz)
+    check_nonnegative("amplitude", amplitude)
+    n = _samples(duration, dt)
+    t = np.arange(n) * dt
+    return t, amplitude * np.sin(2 * np.pi * f * t)
+
+
+def half_sine_bump(height: float, length: float, speed: float, duration: float, dt: float,
+                   start: float = 0.5) -> tuple[np.ndarray, np.ndarray]:
+    """Road displacement of a half-sine bump crossed at constant speed.
+
+    Parameters
+    ----------
+    height : float, m
+        Bump height.
+    length : float, m
+        Bump length along the road.
+    speed : float, m/s
+        Vehicle speed (> 0).
+    duration : float, s
+        Signal length.
+    dt : float, s
+    start : float, s
+        Time at which the wheel reaches the bump.
+
+    Returns
+    -------
+    time, road : ndarray, s and m
+    """
+    check_nonnegative("height", height)
+    check_positive("length", length)
+    v = check_positive("speed", speed)
+    check_nonnegative("start", start)
+    n = _samples(duration, dt)
+    t = np.arange(n) * dt
+    tau = (t - start) * v / length
+    z = np.where((tau >= 0) & (tau <= 1), height * np.sin(np.pi * np.clip(tau, 0, 1)), 0.0)
+    return t, z
+
+
+def _samples(duration: float, dt: float, max_samples: int = 10_000_000) -> int:
+    duration = check_positive("duration", duration)
+    dt = check_positive("dt", dt)
+    n = int(round(duration / dt)) + 1
+    if n > max_samples:
+        raise InvalidInputError(
+            f"duration/dt: expected at most {max_samples} samples, got {n}", field="duration")
+    return n

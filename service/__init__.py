@@ -1,0 +1,1 @@
+"""seatopt's HTTP service and command line, thin skins over :mod:`optim`."""

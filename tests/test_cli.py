@@ -1,0 +1,26 @@
+from service.cli import main
+
+
+def test_evaluate_prints_peaks_and_writes_plot(tmp_path, capsys):
+    png = tmp_path / "t.png"
+    assert main(["evaluate", "--plot", str(png)]) == 0
+    out = capsys.readouterr().out
+    assert "1.3900" in out and "3.9800" in out
+    assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_evaluate_with_a_changed_design(capsys):
+    assert main(["evaluate", "--set", "spring_stiffness=45000", "--plot", ""]) == 0
+    assert "@ 4 Hz" in capsys.readouterr().out
+
+
+def test_infeasible_design_is_a_clean_error(capsys):
+    assert main(["evaluate", "--set", "spring_stiffness=20000", "--plot", ""]) == 2
+    assert "snaps through" in capsys.readouterr().err
+
+
+def test_study_runs_on_defaults(tmp_path, capsys):
+    assert main(["study", "--output-dir", str(tmp_path)]) == 0
+    out = capsys.readouterr().out
+    assert "study-calibrated" in out and "+21.94 dB" in out
+    assert (tmp_path / "study_baseline.png").exists()
