@@ -8,17 +8,30 @@ built.
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from typing import Literal
 
 import numpy as np
 
 from .design import DESIGN_VARIABLES, TAGUCHI_RUN1, Design, Preset
+from .doe import (
+    DesignSpace,
+    assign_levels,
+    box_behnken,
+    central_composite,
+    full_factorial,
+    latin_hypercube,
+)
 from .errors import InfeasibleDesignError, InvalidInputError
 from .response import band_peak, frequency_grid, frequency_response
+from .rsm import ResponseSurface
+from .taguchi import TaguchiResult, analyse
 
-__all__ = ["Response", "ResponseSpec", "designs_from_runs", "evaluate_runs"]
+__all__ = [
+    "Response", "ResponseSpec", "BuiltDesign", "build_design", "designs_from_runs",
+    "evaluate_runs", "rsm_on_model", "TaguchiOnModel", "taguchi_on_model",
+]
 
 Response = Literal["at_frequency", "band_peak"]
 
@@ -128,3 +141,143 @@ def evaluate_runs(names: Sequence[str], Z: np.ndarray, preset: Preset,
                       for p in params]
     return y, reasons
 
+
+
+DesignKind = Literal["ccd", "full-factorial", "box-behnken", "lhs"]
+
+
+@dataclass(frozen=True, slots=True)
+class BuiltDesign:
+    """A design in coded and actual units.
+
+    Attributes
+    ----------
+    space : DesignSpace
+    coded : ndarray, shape (runs, k)
+    actual : ndarray, shape (runs, k)
+    alpha : float or None
+        Axial distance in coded units (CCD only).
+    """
+
+    space: DesignSpace
+    coded: np.ndarray
+    actual: np.ndarray
+    alpha: float | None
+
+
+def build_design(space: DesignSpace, kind: DesignKind = "ccd", *,
+                 ccd_kind: str = "circumscribed", alpha: str | float = "rotatable",
+                 center: int = 6, bounds_at: str = "factorial", levels: int = 2,
+                 runs: int = 20, seed: int = 0) -> BuiltDesign:
+    """Build a named design over a space.
+
+    Parameters
+    ----------
+    space : DesignSpace
+    kind : {"ccd", "full-factorial", "box-behnken", "lhs"}
+    ccd_kind, alpha, center, bounds_at
+        See :func:`optim.doe.central_composite` (``center`` also sets the
+        Box-Behnken centre points).
+    levels : int
+        2 or 3 for a full factorial.
+    runs, seed : int
+        Latin hypercube size and seed.
+    """
+    a = None
+    need = {"ccd": 2, "box-behnken": 3}.get(kind, 1)
+    if space.k < need:
+        raise InvalidInputError(
+            f"factors: expected at least {need} factors for a {kind} design, got {space.k}",
+            field="factors")
+    if kind == "ccd":
+        X, a = central_composite(space.k, kind=ccd_kind, alpha=alpha, center=center,
+                                 bounds_at=bounds_at)
+    elif kind == "full-factorial":
+        X = full_factorial(space.k, levels)
+    elif kind == "box-behnken":
+        X = box_behnken(space.k, center)
+    elif kind == "lhs":
+        X = latin_hypercube(space.k, runs, seed)
+    else:
+        raise InvalidInputError(
+            f"kind: expected 'ccd', 'full-factorial', 'box-behnken' or 'lhs', got {kind!r}",
+            field="kind")
+    return BuiltDesign(space=space, coded=X, actual=space.decode(X), alpha=a)
+
+
+def _responses(names: Sequence[str], Z: np.ndarray, preset: Preset, spec: ResponseSpec,
+               base: Design) -> np.ndarray:
+    y, reasons = evaluate_runs(names, Z, preset, spec, base)
+    bad = [(i, r) for i, r in enumerate(reasons) if r is not None]
+    if bad:
+        i, r = bad[0]
+        raise InvalidInputError(
+            f"runs: expected every run to be buildable, got {len(bad)} that cannot be "
+            f"(first, run {i}: {r})", field="runs")
+    return y
+
+
+def rsm_on_model(built: BuiltDesign, preset: Preset, spec: ResponseSpec = ResponseSpec(),
+                 base: Design = TAGUCHI_RUN1, order: str = "quadratic",
+                 names: Sequence[str] | None = None) -> tuple[np.ndarray, ResponseSurface]:
+    """Evaluate a built design on the model and fit a response surface.
+
+    Returns
+    -------
+    y : ndarray
+        Responses.
+    surface : ResponseSurface
+        Fitted in coded units over ``built.space``.
+
+    Raises
+    ------
+    InvalidInputError
+        If a run cannot be built (naming the first), or the fit is impossible.
+    """
+    y = _responses(built.space.names, built.actual, preset, spec, base)
+    return y, ResponseSurface(order, space=built.space, names=names).fit(built.coded, y)
+
+
+@dataclass(frozen=True, slots=True)
+class TaguchiOnModel:
+    """An orthogonal-array experiment run on the model."""
+
+    levels: np.ndarray
+    values: np.ndarray
+    y: np.ndarray
+    result: TaguchiResult
+    confirmation: float
+
+
+def taguchi_on_model(array: str, levels: Mapping[str, Sequence[float]], preset: Preset, *,
+                     columns: Sequence[int] | None = None, spec: ResponseSpec = ResponseSpec(),
+                     base: Design = TAGUCHI_RUN1, kind: str = "smaller",
+                     pool: Sequence[str] | str | None = "auto",
+                     labels: Mapping[str, str] | None = None) -> TaguchiOnModel:
+    """Run an orthogonal-array experiment on the model, analyse it and
+    confirm the predicted optimum level combination on the model.
+
+    Parameters
+    ----------
+    array : str
+        e.g. ``"L8"``.
+    levels : mapping design variable -> level values
+    preset : Preset
+    columns : sequence of int, optional
+    spec : ResponseSpec
+    base : Design
+        Values of variables not in ``levels``.
+    kind : S/N kind
+    pool : pooling rule, see :func:`optim.taguchi.analyse`
+    labels : mapping, optional
+        Display name per variable (default the variable names).
+    """
+    names = list(levels)
+    L, Z = assign_levels(array, levels, columns)
+    y = _responses(names, Z, preset, spec, base)
+    shown = [labels.get(n, n) if labels else n for n in names]
+    res = analyse(L, y, shown, kind=kind, pool=pool)
+    best = {n: float(levels[n][res.optimum_levels[s]]) for n, s in zip(names, shown,
+                                                                        strict=True)}
+    conf, _ = evaluate_runs(list(best), np.array([list(best.values())]), preset, spec, base)
+    return TaguchiOnModel(levels=L, values=Z, y=y, result=res, confirmation=float(conf[0]))

@@ -19,17 +19,16 @@ from pathlib import Path
 import numpy as np
 
 from .design import DESIGN_SYMBOLS, TAGUCHI_RUN1, Preset
-from .doe import DesignSpace, Factor, assign_levels, ccd_alpha, central_composite
-from .experiments import ResponseSpec, evaluate_runs
+from .doe import DesignSpace, Factor, ccd_alpha
+from .experiments import TaguchiOnModel, build_design, rsm_on_model, taguchi_on_model
 from .plotting import plot_transmissibility
 from .presets import PRESET_NAMES, get_preset
 from .response import Peak, band_peak, find_peaks, value_at
 from .rsm import ResponseSurface, SequentialRow, sequential_model_ss
-from .taguchi import TaguchiResult, analyse
 
 __all__ = [
     "STUDY_REPORTED_PEAKS", "STUDY_RSM_BOUNDS", "STUDY_RSM_LINEAR", "STUDY_TAGUCHI_EFFECTS",
-    "TAGUCHI_LEVELS", "BaselineRow", "RsmStudy", "TaguchiStudy", "StudyReport",
+    "TAGUCHI_LEVELS", "BaselineRow", "RsmStudy", "StudyReport",
     "run_rsm_study", "run_taguchi_study", "run_study",
 ]
 
@@ -94,17 +93,6 @@ class RsmStudy:
     alpha: float  # rotatable alpha relative to the cube
 
 
-@dataclass(frozen=True, slots=True)
-class TaguchiStudy:
-    """L8 Taguchi experiment on the model."""
-
-    levels: np.ndarray
-    values: np.ndarray
-    y: np.ndarray
-    result: TaguchiResult
-    confirmation: float
-
-
 def _rank(d: dict[str, float]) -> dict[str, int]:
     order = sorted(d, key=lambda k: -abs(d[k]))
     return {k: i + 1 for i, k in enumerate(order)}
@@ -119,24 +107,16 @@ def run_rsm_study(preset: Preset, center: int = 6) -> RsmStudy:
     """
     space = DesignSpace(tuple(Factor(name=n, low=lo, high=hi, units="m")
                               for n, (lo, hi) in STUDY_RSM_BOUNDS.items()))
-    X, _ = central_composite(4, alpha="rotatable", center=center, bounds_at="axial")
-    alpha = ccd_alpha(4, "rotatable")
-    y, _ = evaluate_runs(space.names, space.decode(X), preset, ResponseSpec())
-    names = [DESIGN_SYMBOLS[n] for n in space.names]
-    rs = ResponseSurface("quadratic", space=space, names=names).fit(X, y)
-    return RsmStudy(space=space, X=X, y=y, surface=rs, sequential=sequential_model_ss(X, y),
-                    alpha=alpha)
+    built = build_design(space, "ccd", alpha="rotatable", center=center, bounds_at="axial")
+    y, rs = rsm_on_model(built, preset, names=[DESIGN_SYMBOLS[n] for n in space.names])
+    return RsmStudy(space=space, X=built.coded, y=y, surface=rs,
+                    sequential=sequential_model_ss(built.coded, y),
+                    alpha=ccd_alpha(4, "rotatable"))
 
 
-def run_taguchi_study(preset: Preset) -> TaguchiStudy:
+def run_taguchi_study(preset: Preset) -> TaguchiOnModel:
     """The study's L8 over the seven factors, smaller-the-better at 4 Hz."""
-    names = list(TAGUCHI_LEVELS)
-    L, Z = assign_levels("L8", TAGUCHI_LEVELS)
-    y, _ = evaluate_runs(names, Z, preset, ResponseSpec())
-    res = analyse(L, y, [DESIGN_SYMBOLS[n] for n in names], kind="smaller")
-    best = {n: TAGUCHI_LEVELS[n][res.optimum_levels[DESIGN_SYMBOLS[n]]] for n in names}
-    conf = value_at(TAGUCHI_RUN1.replace(**best).parameters(preset), 4.0).magnitude
-    return TaguchiStudy(levels=L, values=Z, y=y, result=res, confirmation=conf)
+    return taguchi_on_model("L8", TAGUCHI_LEVELS, preset, labels=DESIGN_SYMBOLS)
 
 
 @dataclass(frozen=True, slots=True)
@@ -145,7 +125,7 @@ class StudyReport:
 
     baseline: list[BaselineRow]
     rsm: RsmStudy | None = None
-    taguchi: TaguchiStudy | None = None
+    taguchi: TaguchiOnModel | None = None
     plot: Path | None = None
     lines: list[str] = field(default_factory=list)
 
@@ -184,14 +164,15 @@ class StudyReport:
     def _format_rsm(r: RsmStudy) -> list[str]:
         rs = r.surface
         out = ["", f"== RSM: rotatable CCD over l=m, d, L, t ({len(r.y)} runs, alpha = "
-               f"{r.alpha:g}, axial points on the study's bounds, cube at +-{1 / r.alpha:g}), response |Z5/Z0| at 4 Hz "
-               "(study-calibrated)", rs.anova().format()]
+               f"{r.alpha:g}, axial points on the study's bounds, cube at +-{1 / r.alpha:g}), "
+               "response |Z5/Z0| at 4 Hz (study-calibrated)", rs.anova().format()]
         fs = rs.fit_statistics()
+
+        def opt(v: float | None) -> str:
+            return "n/a" if v is None else f"{v:.4g}"
         out.append(f"Std. Dev. {fs.std_dev:.4g}  Mean {fs.mean:.4g}  C.V.% {fs.cv_percent:.3g}  "
-                   f"R^2 {fs.r2:.4f}  adj R^2 {fs.adj_r2:.4f}  pred R^2 "
-                   f"{fs.pred_r2 if fs.pred_r2 is None else round(fs.pred_r2, 4)}  PRESS "
-                   f"{fs.press if fs.press is None else round(fs.press, 4)}  Adeq. precision "
-                   f"{fs.adequate_precision if fs.adequate_precision is None else round(fs.adequate_precision, 2)}")
+                   f"R^2 {fs.r2:.4f}  adj R^2 {fs.adj_r2:.4f}  pred R^2 {opt(fs.pred_r2)}  "
+                   f"PRESS {opt(fs.press)}  Adeq. precision {opt(fs.adequate_precision)}")
         out.append("sequential model SS: " + "; ".join(
             f"{s.source}: p={'-' if s.p is None else f'{s.p:.3g}'}"
             f"{' aliased' if s.aliased else ''}{' (suggested)' if s.suggested else ''}"
@@ -214,7 +195,7 @@ class StudyReport:
         return out
 
     @staticmethod
-    def _format_taguchi(t: TaguchiStudy) -> list[str]:
+    def _format_taguchi(t: TaguchiOnModel) -> list[str]:
         res = t.result
         sym = {DESIGN_SYMBOLS[n]: n for n in TAGUCHI_LEVELS}
         out = ["", "== Taguchi L8 over the seven factors, response |Z5/Z0| at 4 Hz "

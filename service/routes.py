@@ -6,17 +6,17 @@ import numpy as np
 from fastapi import APIRouter, Depends, Request
 
 import optim
+from optim import experiments as exp
+from optim.doe import DesignSpace, Factor, assign_levels
+from optim.rsm import ResponseSurface, sequential_model_ss
+from optim.taguchi import analyse
 
 from .config import Settings
 from .schemas import (
-    CurveOut,
-    EvaluateRequest,
-    EvaluateResponse,
-    Health,
-    MatricesOut,
-    ModeOut,
-    PeakOut,
-    Problem,
+    AnovaRequest, AnovaResponse, AnovaRowOut, CanonicalOut, CoefficientOut, CurveOut,
+    DoeRequest, DoeResponse, EvaluateRequest, EvaluateResponse, FactorIn, FitStatisticsOut,
+    Health, LevelTableOut, MatricesOut, ModeOut, ModelEvaluationIn, PeakOut, Problem,
+    SequentialOut, TaguchiAnovaOut, TaguchiRequest, TaguchiResponse,
 )
 
 __all__ = ["router"]
@@ -98,4 +98,163 @@ def evaluate(req: EvaluateRequest, cfg: Settings = Depends(settings)) -> Evaluat
         floor=_curves(fr, "floor") if fr else None,
         peaks=[_peak(p) for p in ev.peaks] if ev.peaks is not None else None,
         band_peak=_peak(ev.band_peak), target=_peak(ev.target), modes=modes, matrices=mats,
+    )
+
+
+# -- design of experiments -----------------------------------------------------------
+
+def _space(factors: list[FactorIn]) -> DesignSpace:
+    return DesignSpace(tuple(Factor(name=f.name, low=f.low, high=f.high, units=f.units)
+                             for f in factors))
+
+
+def _model(ev: ModelEvaluationIn | None):
+    ev = ev or ModelEvaluationIn()
+    r = ev.response
+    spec = exp.ResponseSpec(kind=r.kind, frequency_hz=r.frequency_hz, band_hz=r.band_hz,
+                            dof=r.dof, reference=r.reference)
+    base = optim.Design(**ev.base_design.model_dump()) if ev.base_design else optim.TAGUCHI_RUN1
+    return optim.get_preset(ev.preset), spec, base
+
+
+def _build(req: DoeRequest) -> exp.BuiltDesign:
+    return exp.build_design(_space(req.factors), req.kind, ccd_kind=req.ccd_kind,
+                            alpha=req.alpha, center=req.center, bounds_at=req.bounds_at,
+                            levels=req.levels, runs=req.runs, seed=req.seed)
+
+
+def _finite(v: float) -> float | None:
+    return float(v) if np.isfinite(v) else None
+
+
+@router.post("/v1/doe", response_model=DoeResponse, responses=_ERRORS, tags=["doe"])
+def doe(req: DoeRequest) -> DoeResponse:
+    """Build a design (CCD, factorial, Box-Behnken, LHS), optionally evaluated on the model."""
+    built = _build(req)
+    y = reasons = None
+    if req.evaluate is not None:
+        preset, spec, base = _model(req.evaluate)
+        vals, reasons = exp.evaluate_runs(built.space.names, built.actual, preset, spec, base)
+        y = [_finite(v) for v in vals]
+    return DoeResponse(factors=list(built.space.names), coded=built.coded.tolist(),
+                       actual=built.actual.tolist(), alpha=built.alpha, responses=y,
+                       infeasible=reasons)
+
+
+def _opt(v):
+    return None if v is None or not np.isfinite(v) else float(v)
+
+
+@router.post("/v1/anova", response_model=AnovaResponse, responses=_ERRORS, tags=["doe"])
+def anova(req: AnovaRequest) -> AnovaResponse:
+    """Response-surface fit with ANOVA, fit statistics, diagnostics and canonical analysis."""
+    if req.design is not None:
+        if req.runs is not None or req.responses is not None:
+            raise optim.InvalidInputError(
+                "design: expected either `design` or `runs` with `responses`, got both",
+                field="design")
+        preset, spec, base = _model(req.design.evaluate)
+        y, rs = exp.rsm_on_model(_build(req.design), preset, spec, base, req.order)
+        X = rs.X_
+    else:
+        if req.runs is None or req.responses is None:
+            raise optim.InvalidInputError(
+                "runs: expected `runs` and `responses`, or a `design` to evaluate",
+                field="runs")
+        X = np.asarray(req.runs, dtype=float)
+        if X.ndim != 2:
+            raise optim.InvalidInputError("runs: expected rows of equal length", field="runs")
+        space = _space(req.factors) if req.factors else None
+        if space is None and not req.coded:
+            raise optim.InvalidInputError(
+                "factors: expected factor bounds to code actual runs (or coded: true)",
+                field="factors")
+        if space is not None and space.k != X.shape[1]:
+            raise optim.InvalidInputError(
+                f"runs: expected {space.k} values per run (one per factor), got {X.shape[1]}",
+                field="runs")
+        X = X if req.coded else space.code(X)
+        y = np.asarray(req.responses, dtype=float)
+        rs = ResponseSurface(req.order, space=space).fit(X, y)
+    table = rs.anova()
+    fs = rs.fit_statistics()
+    d = rs.diagnostics()
+    actual = rs.actual_coef_
+    can = None
+    if req.order == "quadratic":
+        c = rs.canonical()
+        can = CanonicalOut(nature=c.nature, stationary_point_coded=None
+                           if c.stationary_point is None else c.stationary_point.tolist(),
+                           stationary_response=c.stationary_response,
+                           eigenvalues=c.eigenvalues.tolist())
+    return AnovaResponse(
+        factors=list(rs.space.names) if rs.space else rs.term_names_[1:X.shape[1] + 1],
+        responses=np.asarray(y).tolist(),
+        coefficients=[CoefficientOut(term=r.term, estimate=r.estimate, std_error=r.std_error,
+                                     ci_low=_opt(r.ci_low), ci_high=_opt(r.ci_high),
+                                     vif=r.vif, actual=None if actual is None
+                                     else float(actual[j]))
+                      for j, r in enumerate(rs.coefficient_table())],
+        anova=[AnovaRowOut(source=r.source, ss=r.ss, df=r.df, ms=r.ms, f=r.f, p=r.p)
+               for r in table.rows],
+        notes=table.notes,
+        fit_statistics=FitStatisticsOut(
+            std_dev=fs.std_dev, mean=fs.mean, cv_percent=_opt(fs.cv_percent), r2=fs.r2,
+            adj_r2=_opt(fs.adj_r2), pred_r2=fs.pred_r2, press=fs.press,
+            adequate_precision=fs.adequate_precision),
+        sequential=[SequentialOut(source=s.source, ss=s.ss, df=s.df, f=s.f, p=s.p,
+                                  aliased=s.aliased, lack_of_fit_p=s.lack_of_fit_p,
+                                  suggested=s.suggested)
+                    for s in sequential_model_ss(X, y)],
+        leverage=np.einsum("ij,jk,ik->i", rs.A_, rs.XtX_inv_, rs.A_).tolist(),
+        cooks_distance=None if d is None else [_opt(v) for v in d.cooks_distance],
+        externally_studentized=None if d is None
+        else [_opt(v) for v in d.externally_studentized],
+        canonical=can,
+    )
+
+
+@router.post("/v1/taguchi", response_model=TaguchiResponse, responses=_ERRORS, tags=["doe"])
+def taguchi(req: TaguchiRequest) -> TaguchiResponse:
+    """Analyse an orthogonal-array experiment: measured responses or the model's."""
+    levels = {f.name: f.levels for f in req.factors}
+    if len(levels) != len(req.factors):
+        raise optim.InvalidInputError("factors: expected distinct names", field="factors")
+    cols = None
+    if any(f.column is not None for f in req.factors):
+        if not all(f.column is not None for f in req.factors):
+            raise optim.InvalidInputError(
+                "factors.column: expected a column for every factor or none", field="factors")
+        cols = [f.column for f in req.factors]
+    if (req.responses is None) == (req.evaluate is None):
+        raise optim.InvalidInputError(
+            "responses: expected exactly one of `responses` and `evaluate`", field="responses")
+    confirmation = None
+    if req.evaluate is not None:
+        preset, spec, base = _model(req.evaluate)
+        run = exp.taguchi_on_model(req.array, levels, preset, columns=cols, spec=spec,
+                                   base=base, kind=req.kind, pool=req.pool)
+        L, Z, Y, res, confirmation = run.levels, run.values, run.y[:, None], run.result, \
+            run.confirmation
+    else:
+        L, Z = assign_levels(req.array, levels, cols)
+        if len(req.responses) != L.shape[0] or len({len(r) for r in req.responses}) != 1 \
+                or not req.responses[0]:
+            raise optim.InvalidInputError(
+                f"responses: expected {L.shape[0]} runs with the same number (>= 1) of "
+                f"replicates, got {len(req.responses)} runs", field="responses")
+        Y = np.asarray(req.responses, dtype=float)
+        res = analyse(L, Y, list(levels), kind=req.kind, pool=req.pool)
+    return TaguchiResponse(
+        levels=L.tolist(), values=Z.tolist(), responses=Y.tolist(), sn_db=res.sn.tolist(),
+        tables=[LevelTableOut(factor=t.factor, means=t.means.tolist(), sn_db=t.sn.tolist(),
+                              delta_mean=t.delta_mean, delta_sn_db=t.delta_sn,
+                              rank_mean=t.rank_mean, rank_sn=t.rank_sn, effect=t.effect,
+                              best_level=t.best_level) for t in res.tables],
+        anova=[TaguchiAnovaOut(source=r.source, ss=r.ss, df=r.df, ms=r.ms, f=r.f, p=r.p,
+                               contribution_percent=r.contribution_percent, pooled=r.pooled)
+               for r in res.anova],
+        optimum_levels=res.optimum_levels, predicted_mean=res.predicted_mean,
+        predicted_sn_db=res.predicted_sn, best_run=res.best_run, confirmation=confirmation,
+        notes=res.notes,
     )

@@ -175,3 +175,245 @@ class Problem(BaseModel):
     detail: str = Field(description="What went wrong.")
     errors: list[dict] = Field(default_factory=list,
                                description="Per-field errors: field, message.")
+
+
+# -- design of experiments ---------------------------------------------------------
+
+DesignVariable = Literal["beam_length", "vertical_length", "horizontal_length",
+                         "wall_thickness", "bar_length", "spring_stiffness", "theta_deg"]
+
+
+class FactorIn(BaseModel):
+    """A factor with bounds in actual units."""
+
+    model_config = _STRICT
+    name: str = Field(min_length=1, description="Factor name; a design variable "
+                      "(beam_length, ..., theta_deg) when the design is evaluated on the model.")
+    low: float = Field(description="Lower bound, actual units (SI; theta in degrees).")
+    high: float = Field(description="Upper bound, actual units (> low).")
+    units: str = Field("", description="Units label.")
+
+
+class ResponseIn(BaseModel):
+    """Model response for each run."""
+
+    model_config = _STRICT
+    kind: Literal["at_frequency", "band_peak"] = Field(
+        "at_frequency", description="|Z_dof/Z_ref| at frequency_hz, or its maximum over band.")
+    frequency_hz: float = Field(4.0, gt=0, description="Frequency, Hz (the study's 4 Hz).")
+    band_hz: tuple[float, float] = Field((0.5, 20.0), description="Band (low, high), Hz.")
+    dof: DofName = Field("head", description="Degree of freedom.")
+    reference: Literal["road", "floor"] = Field("road", description="Reference motion.")
+
+
+class ModelEvaluationIn(BaseModel):
+    """Evaluate every run on the physics model."""
+
+    model_config = _STRICT
+    preset: Literal["literature", "study-calibrated"] = Field(
+        "study-calibrated", description="Preset supplying the non-design parameters.")
+    response: ResponseIn = Field(default_factory=ResponseIn, description="Response.")
+    base_design: DesignIn | None = Field(
+        None, description="Values of the design variables not varied (default the study's "
+        "Taguchi run 1).")
+
+
+class DoeRequest(BaseModel):
+    """Build a design; optionally evaluate it on the model."""
+
+    model_config = _STRICT
+    kind: Literal["ccd", "full-factorial", "box-behnken", "lhs"] = Field(
+        "ccd", description="Design family.")
+    factors: list[FactorIn] = Field(min_length=1, max_length=10,
+                                    description="Factors with bounds.")
+    ccd_kind: Literal["circumscribed", "inscribed", "face-centred"] = Field(
+        "circumscribed", description="CCD variant.")
+    alpha: Literal["rotatable", "orthogonal", "spherical", "face"] | float = Field(
+        "rotatable", description="CCD axial distance rule or value, coded units.")
+    center: int = Field(6, ge=0, le=50, description="Centre points (CCD, Box-Behnken).")
+    bounds_at: Literal["factorial", "axial"] = Field(
+        "factorial", description="Whether the bounds are the CCD's +-1 or +-alpha levels.")
+    levels: Literal[2, 3] = Field(2, description="Full-factorial levels.")
+    runs: int = Field(20, ge=2, le=10_000, description="Latin hypercube runs.")
+    seed: int = Field(0, description="Latin hypercube seed.")
+    evaluate: ModelEvaluationIn | None = Field(
+        None, description="Evaluate each run on the model (factor names must be design "
+        "variables).")
+
+
+class DoeResponse(BaseModel):
+    """A design in coded and actual units."""
+
+    factors: list[str] = Field(description="Factor names, column order.")
+    coded: list[list[float]] = Field(description="Coded runs, (z - centre) / half-range.")
+    actual: list[list[float]] = Field(description="Runs in actual units.")
+    alpha: float | None = Field(description="CCD axial distance, coded units.")
+    responses: list[float | None] | None = Field(
+        description="Model response per run (null where the run cannot be built).")
+    infeasible: list[str | None] | None = Field(description="Why a run could not be built.")
+
+
+class AnovaRequest(BaseModel):
+    """Fit a response surface to supplied runs, or to a design evaluated on the model."""
+
+    model_config = _STRICT
+    order: Literal["linear", "2fi", "quadratic", "cubic"] = Field(
+        "quadratic", description="Model order.")
+    factors: list[FactorIn] | None = Field(
+        None, description="Factors (for coding and actual-unit coefficients); required with "
+        "`runs` unless `coded` is true.")
+    runs: list[list[float]] | None = Field(None, description="Runs, one row per run.")
+    coded: bool = Field(False, description="Whether `runs` are already coded.")
+    responses: list[float] | None = Field(None, description="Measured response per run.")
+    design: DoeRequest | None = Field(
+        None, description="Instead of runs: build this design and evaluate it on the model "
+        "(its `evaluate` block, or the defaults).")
+
+
+class AnovaRowOut(BaseModel):
+    """An ANOVA source; F and p are null when not estimable."""
+
+    source: str = Field(description="Source of variation.")
+    ss: float = Field(description="Sum of squares, response units squared.")
+    df: int = Field(description="Degrees of freedom.")
+    ms: float | None = Field(description="Mean square.")
+    f: float | None = Field(description="F value.")
+    p: float | None = Field(description="p value (Prob > F).")
+
+
+class CoefficientOut(BaseModel):
+    """Coded coefficient."""
+
+    term: str = Field(description="Term name.")
+    estimate: float = Field(description="Coefficient, coded units.")
+    std_error: float = Field(description="Standard error.")
+    ci_low: float = Field(description="95 % confidence interval, low.")
+    ci_high: float = Field(description="95 % confidence interval, high.")
+    vif: float | None = Field(description="Variance inflation factor.")
+    actual: float | None = Field(description="Coefficient of the same term in actual units.")
+
+
+class FitStatisticsOut(BaseModel):
+    """Design-Expert fit statistics."""
+
+    std_dev: float = Field(description="Residual standard deviation.")
+    mean: float = Field(description="Mean response.")
+    cv_percent: float = Field(description="Coefficient of variation, %.")
+    r2: float = Field(description="R^2.")
+    adj_r2: float = Field(description="Adjusted R^2.")
+    pred_r2: float | None = Field(description="Predicted R^2.")
+    press: float | None = Field(description="PRESS.")
+    adequate_precision: float | None = Field(description="Adequate precision.")
+
+
+class SequentialOut(BaseModel):
+    """Sequential model sum of squares row."""
+
+    source: str = Field(description="e.g. 'Quadratic vs 2FI'.")
+    ss: float = Field(description="Added sum of squares.")
+    df: int = Field(description="Added degrees of freedom.")
+    f: float | None = Field(description="F value.")
+    p: float | None = Field(description="p value.")
+    aliased: bool = Field(description="The model is aliased in this design.")
+    lack_of_fit_p: float | None = Field(description="Lack-of-fit p of this order.")
+    suggested: bool = Field(description="Suggested model.")
+
+
+class CanonicalOut(BaseModel):
+    """Canonical analysis of a quadratic."""
+
+    nature: str = Field(description="minimum, maximum, saddle or ridge.")
+    stationary_point_coded: list[float] | None = Field(description="Coded stationary point.")
+    stationary_response: float | None = Field(description="Predicted response there.")
+    eigenvalues: list[float] = Field(description="Eigenvalues of the quadratic form.")
+
+
+class AnovaResponse(BaseModel):
+    """Fit and ANOVA."""
+
+    factors: list[str] = Field(description="Factor names.")
+    responses: list[float] = Field(description="Responses fitted.")
+    coefficients: list[CoefficientOut] = Field(description="Coefficients.")
+    anova: list[AnovaRowOut] = Field(description="ANOVA table (Type III partial SS).")
+    notes: list[str] = Field(description="What could not be estimated and why.")
+    fit_statistics: FitStatisticsOut = Field(description="Fit statistics.")
+    sequential: list[SequentialOut] = Field(description="Sequential model sums of squares.")
+    leverage: list[float] = Field(description="Leverage per run.")
+    cooks_distance: list[float] | None = Field(description="Cook's distance per run.")
+    externally_studentized: list[float] | None = Field(
+        description="Externally studentised residual per run.")
+    canonical: CanonicalOut | None = Field(description="Canonical analysis (quadratic).")
+
+
+class TaguchiFactorIn(BaseModel):
+    """A factor of an orthogonal-array experiment."""
+
+    model_config = _STRICT
+    name: str = Field(min_length=1, description="Factor name (a design variable when "
+                      "evaluated on the model).")
+    levels: list[float] = Field(min_length=2, max_length=3,
+                                description="Level values, actual units.")
+    column: int | None = Field(None, ge=0, description="0-based array column (default: in "
+                               "order).")
+
+
+class TaguchiRequest(BaseModel):
+    """Analyse an orthogonal-array experiment."""
+
+    model_config = _STRICT
+    array: Literal["L4", "L8", "L9", "L12", "L16", "L18", "L27"] = Field(
+        "L8", description="Orthogonal array.")
+    factors: list[TaguchiFactorIn] = Field(min_length=1, description="Factors and levels.")
+    responses: list[list[float]] | None = Field(
+        None, description="Measured responses, one list (replicates) per run.")
+    evaluate: ModelEvaluationIn | None = Field(
+        None, description="Evaluate the runs on the model instead.")
+    kind: Literal["smaller", "larger", "nominal", "nominal-variance"] = Field(
+        "smaller", description="S/N ratio.")
+    pool: Literal["auto"] | list[str] | None = Field(
+        "auto", description="Factors pooled into the error.")
+
+
+class LevelTableOut(BaseModel):
+    """Response table of one factor."""
+
+    factor: str = Field(description="Factor name.")
+    means: list[float] = Field(description="Mean response per level.")
+    sn_db: list[float] = Field(description="Mean S/N per level, dB.")
+    delta_mean: float = Field(description="Max - min of the level means.")
+    delta_sn_db: float = Field(description="Max - min of the level S/N, dB.")
+    rank_mean: int = Field(description="Rank by delta of means (1 = strongest).")
+    rank_sn: int = Field(description="Rank by delta of S/N.")
+    effect: float | None = Field(description="mean(level 2) - mean(level 1), two levels.")
+    best_level: int = Field(description="0-based level with the best S/N.")
+
+
+class TaguchiAnovaOut(BaseModel):
+    """Taguchi ANOVA source."""
+
+    source: str = Field(description="Factor, 'Error (pooled)' or 'Total'.")
+    ss: float = Field(description="Sum of squares.")
+    df: int = Field(description="Degrees of freedom.")
+    ms: float | None = Field(description="Mean square.")
+    f: float | None = Field(description="F value.")
+    p: float | None = Field(description="p value.")
+    contribution_percent: float = Field(description="Percent contribution.")
+    pooled: bool = Field(description="Pooled into the error.")
+
+
+class TaguchiResponse(BaseModel):
+    """Taguchi analysis."""
+
+    levels: list[list[int]] = Field(description="0-based level of each factor per run.")
+    values: list[list[float]] = Field(description="Factor values per run.")
+    responses: list[list[float]] = Field(description="Responses per run.")
+    sn_db: list[float] = Field(description="S/N per run, dB.")
+    tables: list[LevelTableOut] = Field(description="Response tables.")
+    anova: list[TaguchiAnovaOut] = Field(description="ANOVA.")
+    optimum_levels: dict[str, int] = Field(description="0-based best level per factor.")
+    predicted_mean: float = Field(description="Additive prediction at the optimum.")
+    predicted_sn_db: float = Field(description="Additive S/N prediction, dB.")
+    best_run: int = Field(description="0-based run with the best S/N.")
+    confirmation: float | None = Field(description="Model response at the predicted optimum "
+                                       "(model evaluation only).")
+    notes: list[str] = Field(description="Notes.")
