@@ -117,7 +117,8 @@ def apply_fit(preset: Preset, values: Mapping[str, float], *, name: str | None =
 
 def identify(preset: Preset, residual: Callable[[Preset], np.ndarray],
              bounds: Mapping[str, tuple[float, float]], *, starts: int = 5,
-             screen: int = 200, seed: int = 0) -> IdentificationResult:
+             screen: int = 200, seed: int = 0, max_nfev: int = 3000
+             ) -> IdentificationResult:
     """Fit free parameters of a preset to minimise a residual vector.
 
     Each free parameter is scaled to [0, 1] over its bounds (log-scaled when
@@ -138,6 +139,8 @@ def identify(preset: Preset, residual: Callable[[Preset], np.ndarray],
         Size of the screening sample (>= starts).
     seed : int
         Seed of the start sampler.
+    max_nfev : int
+        Residual evaluations allowed per local fit.
 
     Returns
     -------
@@ -179,7 +182,8 @@ def identify(preset: Preset, residual: Callable[[Preset], np.ndarray],
     for u0 in u0s:
         try:
             sol = least_squares(fun, u0, bounds=(0.0, 1.0), x_scale=1.0, xtol=1e-12,
-                                ftol=1e-12, gtol=1e-12, diff_step=1e-7)
+                                ftol=1e-12, gtol=1e-12, diff_step=1e-7,
+                                max_nfev=max_nfev)
         except InvalidInputError:
             continue  # a start in an infeasible corner (e.g. snap-through)
         nfev += sol.nfev
@@ -217,13 +221,20 @@ def study_residuals(preset: Preset, targets: Mapping[str, float] = STUDY_TARGETS
 
 
 def calibrate_to_study(preset: Preset, *, starts: int = 5, screen: int = 200,
-                       seed: int = 0) -> IdentificationResult:
+                       seed: int = 0, regularisation: float = 1e-3) -> IdentificationResult:
     """Identify :data:`STUDY_BOUNDS` so the head/road peaks match the study.
+
+    Five parameters for three targets leave a family of exact fits; a small
+    penalty ``regularisation * ln(v / v_preset)`` on each free parameter picks
+    the fit closest (in log terms) to the starting preset's values, which
+    makes the result unique and reproducible.
 
     Parameters
     ----------
     preset : Preset
         Usually the ``literature`` preset.
+    regularisation : float
+        Weight of the log-deviation penalty relative to the target residuals.
 
     Returns
     -------
@@ -231,8 +242,16 @@ def calibrate_to_study(preset: Preset, *, starts: int = 5, screen: int = 200,
         ``success`` also requires both targets to be refined local maxima
         within 0.02 Hz and the level difference within 0.1 dB.
     """
-    res = identify(preset, study_residuals, STUDY_BOUNDS, starts=starts, screen=screen,
-                   seed=seed)
+    ref = {n: (preset.isolator.horizontal_damping if n in ISOLATOR_CONSTANTS
+               else getattr(preset.parameters, n)) for n in STUDY_BOUNDS}
+
+    def residual(p: Preset) -> np.ndarray:
+        cur = [p.isolator.horizontal_damping if n in ISOLATOR_CONSTANTS
+               else getattr(p.parameters, n) for n in STUDY_BOUNDS]
+        reg = regularisation * np.log(np.array(cur) / np.array(list(ref.values())))
+        return np.concatenate([study_residuals(p), reg])
+
+    res = identify(preset, residual, STUDY_BOUNDS, starts=starts, screen=screen, seed=seed)
     if not res.values:
         return res
     fitted = apply_fit(preset, res.values)

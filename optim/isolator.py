@@ -19,9 +19,11 @@ virtual work gives the vertical force and tangent stiffness of one rhombus::
     F(x) = k (w - w0) h / w
     K(x) = k [ (h / w)^2 - (w - w0) 4 l_d^2 / w^3 ],   K(0) = k tan^2(alpha0)
 
-``K`` falls to zero at the force maximum (the quasi-zero-stiffness point);
-beyond it the rhombus snaps through. Two rhombi in series give per isolator
-``K_iso = K / 2`` and a deflection ``2 x``; the seat has ``k1 = n K_iso``.
+``K`` falls to zero at the force maximum (the quasi-zero-stiffness point).
+Since ``(w - w0) 4 l_d^2 / w^3 = (cos a - cos a0) / cos^3 a``, ``K = 0`` has the
+closed form ``cos^3(a_qzs) = cos(a0)``; beyond it the rhombus snaps through.
+Two rhombi in series give per isolator ``K_iso = K / 2`` and a deflection
+``2 x``; the seat has ``k1 = n K_iso``.
 
 Damping is an assumption beyond the study: a linear viscous damper ``c_h``
 acts in parallel with each horizontal spring and is reflected through the
@@ -44,6 +46,7 @@ from dataclasses import dataclass
 
 from scipy.optimize import brentq
 
+from ._math import NUMPY
 from ._validate import check_positive, check_range
 from .errors import InfeasibleDesignError
 
@@ -51,10 +54,36 @@ __all__ = [
     "STANDARD_GRAVITY",
     "DoubleDiamondIsolator",
     "IsolatorEquilibrium",
+    "rhombus_force",
+    "rhombus_stiffness",
+    "qzs_angle",
 ]
 
 #: Standard acceleration of gravity, m/s^2 (ISO 80000-3).
 STANDARD_GRAVITY = 9.80665
+
+
+def rhombus_force(alpha, alpha0, bar_length, spring_stiffness, xp=NUMPY):
+    """Vertical force of one rhombus at bar inclination ``alpha``, N.
+
+    ``F = 2 k l_d (cos a - cos a0) tan a`` (numpy or CasADi via ``xp``).
+    """
+    return (2.0 * spring_stiffness * bar_length * (xp.cos(alpha) - xp.cos(alpha0))
+            * xp.tan(alpha))
+
+
+def rhombus_stiffness(alpha, alpha0, spring_stiffness, xp=NUMPY):
+    """Tangent vertical stiffness of one rhombus, N/m.
+
+    ``K = k (cos a0 - cos^3 a) / cos^3 a``.
+    """
+    c3 = xp.cos(alpha) ** 3
+    return spring_stiffness * (xp.cos(alpha0) - c3) / c3
+
+
+def qzs_angle(alpha0, xp=NUMPY):
+    """Bar inclination at the quasi-zero-stiffness point, rad: ``acos(cos(a0)^(1/3))``."""
+    return xp.acos(xp.cbrt(xp.cos(alpha0)))
 
 
 @dataclass(frozen=True, slots=True, kw_only=True)
@@ -156,20 +185,25 @@ class DoubleDiamondIsolator:
         return math.radians(self.theta_deg) / 2.0
 
     def _force(self, alpha: float) -> float:
-        ld, k = self.bar_length, self.spring_stiffness
-        h, w = 2 * ld * math.sin(alpha), 2 * ld * math.cos(alpha)
-        w0 = 2 * ld * math.cos(self.alpha0)
-        return k * (w - w0) * h / w
+        return float(rhombus_force(alpha, self.alpha0, self.bar_length,
+                                   self.spring_stiffness))
 
     def _stiffness(self, alpha: float) -> float:
-        ld, k = self.bar_length, self.spring_stiffness
-        h, w = 2 * ld * math.sin(alpha), 2 * ld * math.cos(alpha)
-        w0 = 2 * ld * math.cos(self.alpha0)
-        return k * ((h / w) ** 2 - (w - w0) * 4 * ld**2 / w**3)
+        return float(rhombus_stiffness(alpha, self.alpha0, self.spring_stiffness))
 
     def _alpha_qzs(self) -> float:
-        # K(alpha) > 0 at alpha0 and K -> -inf as alpha -> 0, so one root.
-        return brentq(self._stiffness, 1e-9, self.alpha0, xtol=1e-15, rtol=1e-14)
+        return float(qzs_angle(self.alpha0))
+
+    def equilibrium_angle(self, load: float) -> float:
+        """Bar inclination at static equilibrium on the stable branch, rad
+        (NaN when ``load`` is at or above the peak force)."""
+        a_qzs = self._alpha_qzs()
+        if load >= self._force(a_qzs):
+            return float("nan")
+        if load <= 0.0:
+            return self.alpha0
+        return brentq(lambda a: self._force(a) - load, a_qzs, self.alpha0,
+                      xtol=1e-15, rtol=1e-14)
 
     def force(self, compression: float) -> float:
         """Vertical force of one rhombus at a compression, N.
@@ -212,9 +246,7 @@ class DoubleDiamondIsolator:
                 compression_qzs=x_qzs, deflection=nan, stiffness=nan, damping=nan,
                 load_margin=margin,
             )
-        # First root of F = load on the stable branch alpha in (alpha_qzs, alpha0].
-        alpha = brentq(lambda a: self._force(a) - load, a_qzs, self.alpha0,
-                       xtol=1e-15, rtol=1e-14)
+        alpha = self.equilibrium_angle(load)
         x = h0 - 2 * ld * math.sin(alpha)
         ratio2 = math.tan(alpha) ** 2
         return IsolatorEquilibrium(

@@ -45,16 +45,16 @@ _LITERATURE_BASE = dict(
 #: Values identified by :func:`optim.calibrate.calibrate_to_study` (see
 #: ``python -m optim.calibrate``); the parameter names map onto
 #: SystemParameters fields, except ``horizontal_damping`` (isolator c_h).
-#: Regenerated on 2026-12-12: cost 8e-22, residuals ~1e-11 (weighted), 923
-#: residual evaluations; c6 ends near its upper bound and c_h near its lower
-#: one: matching a second peak 2.65 dB above the first needs a heavily
-#: damped vehicle and a lightly damped seat.
+#: Regenerated on 2026-12-12: weighted target residuals below 3e-7 (peak
+#: frequencies within 1e-5 Hz, level difference within 2e-6 dB), 4,554
+#: residual evaluations, about 7 s; c6 ends on its upper bound: a second peak
+#: 2.65 dB above the first needs a heavily damped vehicle body.
 STUDY_CALIBRATED_FIT: dict[str, float] = {
-    "k6": 28393.21447029949,
-    "c6": 3993.9002474411404,
-    "horizontal_damping": 20.820524532059792,
-    "k2": 81852.90794746195,
-    "c2": 928.3967292047175,
+    "k6": 28442.318155664998,
+    "c6": 3999.9999999993674,
+    "horizontal_damping": 138.49489229086373,
+    "k2": 85048.08021448375,
+    "c2": 553.9031224788533,
 }
 
 PRESET_NAMES: tuple[str, ...] = ("literature", "study-calibrated")

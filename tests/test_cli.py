@@ -22,5 +22,5 @@ def test_infeasible_design_is_a_clean_error(capsys):
 def test_study_runs_on_defaults(tmp_path, capsys):
     assert main(["study", "--output-dir", str(tmp_path)]) == 0
     out = capsys.readouterr().out
-    assert "study-calibrated" in out and "+21.94 dB" in out
+    assert "study-calibrated" in out and "+21.92 dB" in out
     assert (tmp_path / "study_baseline.png").exists()

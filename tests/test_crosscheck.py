@@ -4,21 +4,34 @@ import control
 import numpy as np
 import pytest
 
-from optim import frequency_response, simulate, sine_input, state_space, transmissibility
+from optim import (
+    TAGUCHI_RUN1, frequency_response, frequency_response_direct, get_preset, simulate, sine_input,
+    state_space, transmissibility,
+)
 
 
+@pytest.mark.parametrize("preset", ["literature", "study-calibrated"])
 @pytest.mark.parametrize("coupling", ["series", "parallel"])
-def test_frequency_response_matches_python_control(run1_params, coupling):
-    p = run1_params.replace(coupling=coupling, c7=120.0)
+def test_frequency_response_matches_python_control(preset, coupling):
+    p = TAGUCHI_RUN1.parameters(get_preset(preset)).replace(coupling=coupling, c7=120.0)
     ss = state_space(p)
     sys = control.ss(ss.A, ss.B, ss.C, ss.D)
-    f = np.geomspace(0.1, 50.0, 120)
+    f = np.geomspace(0.1, 20.0, 200)
     ref = sys(2j * np.pi * f)[:7, 0, :]
     ours = frequency_response(p, f).road[0]
     assert np.max(np.abs(ours - ref) / np.abs(ref)) < 1e-9
     # velocity outputs are j w times the displacement
     vel = sys(2j * np.pi * f)[7:14, 0, :]
     np.testing.assert_allclose(vel, 2j * np.pi * f * ours, rtol=1e-9)
+    # Above 20 Hz the responses fall to ~1e-6 and the first-order evaluation
+    # C (jwI - A)^-1 B loses digits to cancellation (3.6e-9 at 50 Hz for the
+    # viscera); the second-order dense solve still agrees with ours to 1e-13.
+    f = np.geomspace(20.0, 80.0, 40)
+    ref = sys(2j * np.pi * f)[:7, 0, :]
+    ours = frequency_response(p, f).road[0]
+    assert np.max(np.abs(ours - ref) / np.abs(ref)) < 1e-7
+    direct = frequency_response_direct(p, f).road[0]
+    assert np.max(np.abs(ours - direct) / np.abs(direct)) < 1e-12
 
 
 @pytest.mark.parametrize("freq", [1.0, 4.0, 10.0])

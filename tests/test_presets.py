@@ -39,7 +39,7 @@ def test_calibrated_values_within_bounds(calibrated):
 def test_regeneration_reproduces_committed_fit(literature):
     res = calibrate_to_study(literature)
     assert res.success, res.message
-    assert res.cost < 1e-12
+    assert np.all(np.abs(res.residuals[:3]) < 1e-5)
     for k, v in STUDY_CALIBRATED_FIT.items():
         assert res.values[k] == pytest.approx(v, rel=1e-6), k
     assert set(res.bounds) == set(STUDY_BOUNDS)
@@ -88,12 +88,12 @@ def test_thickening_cushion_walls_lowers_4hz(calibrated):
     assert _at4(thick, calibrated) < base
 
 
-def test_small_bar_length_step_goes_the_other_way(calibrated):
-    # Documented in the README: 5 % shorter bars stiffen the suspension less
-    # than they move the resonance onto 4 Hz, so the 4 Hz value rises.
+def test_small_wall_thickness_step_goes_the_other_way(calibrated):
+    # Documented in the README: the 4 Hz value is locally maximal, so a 5 %
+    # thinner wall (softer cushion, human mode moves towards 4 Hz) raises it.
     base = _at4(TAGUCHI_RUN1, calibrated)
-    short = TAGUCHI_RUN1.replace(bar_length=0.019)
-    assert _at4(short, calibrated) > base
+    thin = TAGUCHI_RUN1.replace(wall_thickness=0.0019)
+    assert _at4(thin, calibrated) > base
 
 
 def test_raising_isolator_parameters_also_lowers_4hz(calibrated):
@@ -108,4 +108,4 @@ def test_raising_isolator_parameters_also_lowers_4hz(calibrated):
 def test_offset_against_study_levels(calibrated):
     """README "Fidelity": the displacement ratio sits ~21.9 dB above the study's dB."""
     p1, p2 = find_peaks(calibrated.parameters, "head", band_hz=(0.5, 20.0))
-    np.testing.assert_allclose([p1.level_db + 16.8276, p2.level_db + 14.1768], 21.94, atol=0.05)
+    np.testing.assert_allclose([p1.level_db + 16.8276, p2.level_db + 14.1768], 21.92, atol=0.01)

@@ -8,6 +8,10 @@ from optim.study import STUDY_RSM_BOUNDS, TAGUCHI_LEVELS, run_taguchi_study
 from service.app import create_app
 from tests.test_rsm import MONTGOMERY_X, MONTGOMERY_Y
 
+# 4 Hz head/road magnitude at the centre of the study's cushion space
+# (golden value of the study-calibrated preset).
+CENTRE = 2.3303
+
 CUSHION = [{"name": n, "low": lo, "high": hi, "units": "m"}
            for n, (lo, hi) in STUDY_RSM_BOUNDS.items()]
 
@@ -23,7 +27,7 @@ def test_doe_ccd_evaluated_on_the_model(client):
     assert r.status_code == 200
     body = r.json()
     assert len(body["coded"]) == 30 and body["alpha"] == 1.0
-    assert body["responses"][-1] == pytest.approx(2.3242, abs=1e-4)
+    assert body["responses"][-1] == pytest.approx(CENTRE, abs=1e-4)
     assert all(v is None for v in body["infeasible"])
 
 
@@ -66,7 +70,7 @@ def test_anova_on_the_model_reports_lack_of_fit_not_estimable(client):
     assert r.status_code == 200
     body = r.json()
     assert any("pure error is zero" in n for n in body["notes"])
-    assert body["fit_statistics"]["r2"] == pytest.approx(0.96668, abs=1e-4)
+    assert body["fit_statistics"]["r2"] == pytest.approx(0.96743, abs=1e-4)
 
 
 def test_taguchi_on_the_model_matches_the_study_run(client):

@@ -26,22 +26,22 @@ def test_ccd_stays_within_the_study_bounds(rsm):
 
 def test_rsm_golden_values(rsm):
     fs = rsm.surface.fit_statistics()
-    assert fs.r2 == pytest.approx(0.96668, abs=1e-4)
-    assert fs.pred_r2 == pytest.approx(0.80810, abs=1e-4)
+    assert fs.r2 == pytest.approx(0.96743, abs=1e-4)
+    assert fs.pred_r2 == pytest.approx(0.81244, abs=1e-4)
     coef = dict(zip(rsm.surface.term_names_, rsm.surface.coef_, strict=True))
-    assert coef["l=m"] == pytest.approx(-1.0059, abs=1e-3)
-    assert coef["t"] == pytest.approx(0.3479, abs=1e-3)
-    assert coef["L"] == pytest.approx(-0.0504, abs=1e-3)
+    assert coef["l=m"] == pytest.approx(-0.9950, abs=1e-3)
+    assert coef["t"] == pytest.approx(0.3458, abs=1e-3)
+    assert coef["L"] == pytest.approx(-0.0496, abs=1e-3)
     an = rsm.surface.anova()
-    assert an.row("Pure Error").ss == 0.0 and an.row("Lack of Fit").f is None
+    assert an.row("Pure Error").ss < 1e-20 and an.row("Lack of Fit").f is None
     assert [s.suggested for s in rsm.sequential].index(True) == 2  # quadratic
 
 
 def test_taguchi_golden_values(tag):
     res = tag.result
     eff = {t.factor: t.effect for t in res.tables}
-    assert eff["theta"] == pytest.approx(-0.8494, abs=1e-3)
-    assert eff["k"] == pytest.approx(-0.0337, abs=1e-3)
-    assert res.best_run == 4 and tag.y[4] == pytest.approx(0.3520, abs=1e-3)
+    assert eff["theta"] == pytest.approx(-0.8785, abs=1e-3)
+    assert eff["k"] == pytest.approx(0.0144, abs=1e-3)
+    assert res.best_run == 4 and tag.y[4] == pytest.approx(0.3535, abs=1e-3)
     assert tag.confirmation == pytest.approx(res.predicted_mean, rel=1e-9)
     assert tag.values.shape == (8, 7) and list(TAGUCHI_LEVELS)[0] == "beam_length"
