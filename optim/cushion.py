@@ -51,10 +51,23 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+from ._math import NUMPY
 from ._validate import check_positive, check_range
 from .errors import InfeasibleDesignError
 
-__all__ = ["HoneycombCushion", "CushionProperties"]
+__all__ = ["HoneycombCushion", "CushionProperties", "cell_modulus_ratio", "cell_poisson_ratio"]
+
+
+def cell_modulus_ratio(l, d, L, t, phi, xp=NUMPY):
+    """``E2 / Es`` of the re-entrant cell (numpy or CasADi via ``xp``)."""
+    c, s = xp.cos(phi), xp.sin(phi)
+    return (t / l) ** 3 * (d / l + s) / (c**2 * (c + L / (2.0 * l)))
+
+
+def cell_poisson_ratio(l, d, L, phi, xp=NUMPY):
+    """``nu21`` of the re-entrant cell (negative for ``phi < 0``)."""
+    c, s = xp.cos(phi), xp.sin(phi)
+    return (d / l + s) * s / (c * (c + L / (2.0 * l)))
 
 
 @dataclass(frozen=True, slots=True, kw_only=True)
@@ -173,11 +186,8 @@ class HoneycombCushion:
         l, d, L, t = (self.beam_length, self.vertical_length,
                       self.horizontal_length, self.wall_thickness)
         phi = math.radians(self.reentrant_angle_deg)
-        c, s = math.cos(phi), math.sin(phi)
-        span = c + L / (2.0 * l)
-        rise = d / l + s
-        modulus = self.solid_modulus * (t / l) ** 3 * rise / (c**2 * span)
-        nu21 = rise * s / (c * span)
+        modulus = self.solid_modulus * float(cell_modulus_ratio(l, d, L, t, phi))
+        nu21 = float(cell_poisson_ratio(l, d, L, phi))
         k2c = modulus * self.contact_area / self.height
         c2c = self.loss_factor * k2c / (2.0 * math.pi * self.reference_frequency_hz)
         return CushionProperties(modulus=modulus, poisson_ratio=nu21,

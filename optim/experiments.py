@@ -24,50 +24,19 @@ from .doe import (
     latin_hypercube,
 )
 from .errors import InfeasibleDesignError, InvalidInputError
-from .response import band_peak, frequency_grid, frequency_response
+from .objectives import STUDY_OBJECTIVE, Objective, objective_values
 from .rsm import ResponseSurface
 from .taguchi import TaguchiResult, analyse
 
 __all__ = [
-    "Response", "ResponseSpec", "BuiltDesign", "build_design", "designs_from_runs",
+    "ResponseSpec", "BuiltDesign", "build_design", "designs_from_runs",
     "evaluate_runs", "rsm_on_model", "TaguchiOnModel", "taguchi_on_model",
 ]
 
-Response = Literal["at_frequency", "band_peak"]
 
 
-@dataclass(frozen=True, slots=True, kw_only=True)
-class ResponseSpec:
-    """Which response of the model a run yields.
-
-    Parameters
-    ----------
-    kind : {"at_frequency", "band_peak"}
-        ``|Z5/Z0|`` of the head at ``frequency_hz`` (the study's 4 Hz), or
-        its maximum over ``band_hz``.
-    frequency_hz : float, Hz
-    band_hz : (float, float), Hz
-    dof : str
-        Degree of freedom (default the head).
-    reference : {"road", "floor"}
-    """
-
-    kind: Response = "at_frequency"
-    frequency_hz: float = 4.0
-    band_hz: tuple[float, float] = (0.5, 20.0)
-    dof: str = "head"
-    reference: Literal["road", "floor"] = "road"
-
-    def __post_init__(self) -> None:
-        if self.kind not in ("at_frequency", "band_peak"):
-            raise InvalidInputError(
-                f"response.kind: expected 'at_frequency' or 'band_peak', got {self.kind!r}",
-                field="response.kind")
-        frequency_grid(self.band_hz[0], self.band_hz[1], 2)  # validates the band
-        if not (np.isfinite(self.frequency_hz) and self.frequency_hz > 0):
-            raise InvalidInputError(
-                f"response.frequency_hz: expected > 0, got {self.frequency_hz}",
-                field="response.frequency_hz")
+#: The response of a run: any optimisation objective.
+ResponseSpec = Objective
 
 
 def designs_from_runs(names: Sequence[str], Z: np.ndarray, base: Design = TAGUCHI_RUN1
@@ -97,7 +66,7 @@ def designs_from_runs(names: Sequence[str], Z: np.ndarray, base: Design = TAGUCH
 
 
 def evaluate_runs(names: Sequence[str], Z: np.ndarray, preset: Preset,
-                  spec: ResponseSpec = ResponseSpec(), base: Design = TAGUCHI_RUN1
+                  spec: ResponseSpec = STUDY_OBJECTIVE, base: Design = TAGUCHI_RUN1
                   ) -> tuple[np.ndarray, list[str | None]]:
     """Evaluate every run of a design on the model.
 
@@ -132,13 +101,7 @@ def evaluate_runs(names: Sequence[str], Z: np.ndarray, preset: Preset,
         except InvalidInputError as exc:
             reasons.append(str(exc))
     y = np.full(len(designs), np.nan)
-    if params:
-        if spec.kind == "at_frequency":
-            fr = frequency_response(params, [spec.frequency_hz])
-            y[idx] = fr.magnitude(spec.dof, spec.reference)[:, 0]
-        else:
-            y[idx] = [band_peak(p, spec.dof, spec.reference, spec.band_hz).magnitude
-                      for p in params]
+    y[idx] = objective_values(params, spec)
     return y, reasons
 
 
@@ -217,7 +180,7 @@ def _responses(names: Sequence[str], Z: np.ndarray, preset: Preset, spec: Respon
     return y
 
 
-def rsm_on_model(built: BuiltDesign, preset: Preset, spec: ResponseSpec = ResponseSpec(),
+def rsm_on_model(built: BuiltDesign, preset: Preset, spec: ResponseSpec = STUDY_OBJECTIVE,
                  base: Design = TAGUCHI_RUN1, order: str = "quadratic",
                  names: Sequence[str] | None = None) -> tuple[np.ndarray, ResponseSurface]:
     """Evaluate a built design on the model and fit a response surface.
@@ -250,7 +213,7 @@ class TaguchiOnModel:
 
 
 def taguchi_on_model(array: str, levels: Mapping[str, Sequence[float]], preset: Preset, *,
-                     columns: Sequence[int] | None = None, spec: ResponseSpec = ResponseSpec(),
+                     columns: Sequence[int] | None = None, spec: ResponseSpec = STUDY_OBJECTIVE,
                      base: Design = TAGUCHI_RUN1, kind: str = "smaller",
                      pool: Sequence[str] | str | None = "auto",
                      labels: Mapping[str, str] | None = None) -> TaguchiOnModel:

@@ -22,6 +22,7 @@ from typing import Literal
 import numpy as np
 from scipy.optimize import minimize_scalar
 
+from ._tree import ratios
 from ._validate import check_positive
 from .errors import InvalidInputError
 from .model import SystemParameters, assemble, dof_index, state_space
@@ -169,39 +170,9 @@ def _stack(batch: list[SystemParameters], name: str) -> np.ndarray:
 def _ratios(batch: list[SystemParameters], f: np.ndarray) -> np.ndarray:
     """Transmissibility Z_i/Z0, shape (B, 7, F), by the tree recursion."""
     w = 2.0 * np.pi * f[None, :]
-    jw = 1j * w
     P = {n: _stack(batch, n) for n in SystemParameters.numeric_fields()}
-
-    def link(k: str, c: str) -> np.ndarray:
-        return P[k] + jw * P[c]
-
-    def hang(stiff: np.ndarray, D: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        # Child of free dynamic stiffness D on a link: (ratio z_child/z_parent,
-        # dynamic stiffness it adds at the parent).
-        r = stiff / (stiff + D)
-        return r, D * r
-
-    w2 = w**2
-    r4, S4 = hang(link("k4", "c4"), -w2 * P["m4"])
-    r5, S5 = hang(link("k5", "c5"), -w2 * P["m5"])
-    r3, S3 = hang(link("k3", "c3"), -w2 * P["m3"] + S4 + S5)
-    D2 = -w2 * P["m2"] + S3
-    if batch[0].coupling == "series":
-        r2, S2 = hang(link("k2", "c2"), D2)
-        rc, Sc = hang(link("k2c", "c2c"), S2)  # massless interface node
-        r12 = rc * r2
-        S12 = Sc
-    else:
-        r12, S12 = hang(P["k2"] + P["k2c"] + jw * (P["c2"] + P["c2c"]), D2)
-    r1, S1 = hang(link("k1", "c1"), -w2 * P["m1"] + S12)
-    r6, S6 = hang(link("k6", "c6"), -w2 * P["m6"] + S1)
-    r7, _ = hang(link("k7", "c7"), -w2 * P["m7"] + S6)
-    z7 = r7
-    z6 = z7 * r6
-    z1 = z6 * r1
-    z2 = z1 * r12
-    z3 = z2 * r3
-    return np.stack([z1, z2, z3, z3 * r4, z3 * r5, z6, z7], axis=1)
+    z = ratios(P, w, batch[0].coupling, lambda re, im: re + 1j * im)
+    return np.stack(np.broadcast_arrays(*z), axis=1)
 
 
 def frequency_response(params: ParamsLike, frequencies: np.ndarray | Sequence[float]
