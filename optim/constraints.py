@@ -100,6 +100,16 @@ class ConstraintSettings:
     max_cushion_compression: float = 0.25
     active_tol: float = 1e-6
 
+    @classmethod
+    def model_validity_only(cls) -> ConstraintSettings:
+        """Only what the model needs to be evaluable: walls that do not touch
+        and an isolator on its stable branch. For like-for-like comparisons
+        with methods that ignore manufacturability and static limits (the
+        study's RSM and Taguchi)."""
+        return cls(min_wall_thickness=1e-9, min_feature_size=1e-9, max_thickness_ratio=1e6,
+                   max_slenderness=1e9, min_wall_gap=1e-6, min_load_margin=0.0, stroke=1e6,
+                   max_cushion_compression=1e6)
+
     def __post_init__(self) -> None:
         for name in ("min_wall_thickness", "min_feature_size", "max_thickness_ratio",
                      "max_slenderness", "stroke", "max_cushion_compression", "active_tol"):

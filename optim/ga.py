@@ -80,7 +80,7 @@ def solve_ga(problem: DesignProblem, *, pop_size: int = 40, generations: int = 6
 
     def callback(algorithm) -> None:
         opt = algorithm.opt[0]
-        feasible = bool(opt.feasible[0]) if hasattr(opt, "feasible") else opt.CV[0] <= 0
+        feasible = bool(opt.CV[0] <= 0)
         history.append((count[0], float(opt.F[0]) if feasible else None))
         if progress:
             progress(algorithm.n_gen)
@@ -91,7 +91,11 @@ def solve_ga(problem: DesignProblem, *, pop_size: int = 40, generations: int = 6
                    get_termination("n_gen", generations), seed=seed, callback=callback,
                    verbose=False)
     wall = time.perf_counter() - t0
-    U = np.atleast_2d(res.opt.get("X"))[0]
+    if res.opt is not None and len(res.opt):
+        U = np.atleast_2d(res.opt.get("X"))[0]
+    else:  # nothing feasible: report the least-violating design
+        pop = res.pop
+        U = pop.get("X")[int(np.argmin(pop.get("CV").ravel()))]
     x = problem.values(U)
     rows = problem.table(x)
     feasible = all(r.satisfied for r in rows)

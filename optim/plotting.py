@@ -15,7 +15,8 @@ __all__ = ["plot_transmissibility"]
 
 def plot_transmissibility(curves: Mapping[str, SystemParameters], path: str | Path, *,
                           dof: str = "head", band_hz: tuple[float, float] = (0.1, 30.0),
-                          points: int = 1000, title: str | None = None) -> Path:
+                          points: int = 1000, title: str | None = None,
+                          peaks: bool = True) -> Path:
     """Write a PNG of ``|Z_dof / Z0|`` in dB for several parameter sets.
 
     Parameters
@@ -28,6 +29,8 @@ def plot_transmissibility(curves: Mapping[str, SystemParameters], path: str | Pa
     band_hz : (float, float), Hz
     points : int
     title : str, optional
+    peaks : bool
+        Mark and label the local maxima (default True).
 
     Returns
     -------
@@ -43,7 +46,7 @@ def plot_transmissibility(curves: Mapping[str, SystemParameters], path: str | Pa
     fig, ax = plt.subplots(figsize=(8, 4.5), dpi=120)
     for label, params in curves.items():
         (line,) = ax.semilogx(f, frequency_response(params, f).db(dof), label=label)
-        for pk in find_peaks(params, dof, band_hz=band_hz):
+        for pk in find_peaks(params, dof, band_hz=band_hz) if peaks else []:
             ax.plot(pk.frequency_hz, pk.level_db, "o", color=line.get_color())
             ax.annotate(f"{pk.frequency_hz:.2f} Hz\n{pk.level_db:.2f} dB",
                         (pk.frequency_hz, pk.level_db), textcoords="offset points",
@@ -52,7 +55,7 @@ def plot_transmissibility(curves: Mapping[str, SystemParameters], path: str | Pa
     ax.set_xlabel("frequency [Hz]")
     ax.set_ylabel(f"|Z_{dof} / Z_0| [dB]")
     ax.grid(True, which="both", alpha=0.3)
-    ax.legend()
+    ax.legend(fontsize=8)
     ax.set_title(title or f"{dof} / road displacement transmissibility")
     fig.tight_layout()
     out = Path(path)

@@ -19,9 +19,18 @@ from pathlib import Path
 import numpy as np
 
 from .design import DESIGN_SYMBOLS, TAGUCHI_RUN1, Preset
+import time
+
+from .constraints import ConstraintSettings, evaluate_constraints
+from .design import DESIGN_VARIABLES, Design
 from .doe import DesignSpace, Factor, ccd_alpha
 from .experiments import TaguchiOnModel, build_design, rsm_on_model, taguchi_on_model
+from .ga import solve_ga
+from .nlp import solve_nlp
+from .objectives import Objective
 from .plotting import plot_transmissibility
+from .problem import DesignProblem
+from .qp import optimise_surface
 from .presets import PRESET_NAMES, get_preset
 from .response import Peak, band_peak, find_peaks, value_at
 from .rsm import ResponseSurface, SequentialRow, sequential_model_ss
@@ -29,7 +38,7 @@ from .rsm import ResponseSurface, SequentialRow, sequential_model_ss
 __all__ = [
     "STUDY_REPORTED_PEAKS", "STUDY_RSM_BOUNDS", "STUDY_RSM_LINEAR", "STUDY_TAGUCHI_EFFECTS",
     "TAGUCHI_LEVELS", "BaselineRow", "RsmStudy", "StudyReport",
-    "run_rsm_study", "run_taguchi_study", "run_study",
+    "run_rsm_study", "run_taguchi_study", "MethodRow", "run_optimisation_study", "run_study",
 ]
 
 #: The study's baseline head/road peaks (its Fig. 3): (Hz, dB).
@@ -120,13 +129,90 @@ def run_taguchi_study(preset: Preset) -> TaguchiOnModel:
 
 
 @dataclass(frozen=True, slots=True)
+class MethodRow:
+    """One method of the comparison table, evaluated on the physics model."""
+
+    method: str
+    design: dict[str, float]
+    at_4hz: float
+    band_peak: float
+    band_peak_hz: float
+    evaluations: int
+    wall_time: float
+    feasible: bool
+    violated: list[str]
+    status: str
+
+
+def _row(method: str, design: dict[str, float], preset: Preset, evaluations: int,
+         wall: float, status: str, settings: ConstraintSettings) -> MethodRow:
+    d = Design(**design)
+    p = d.parameters(preset)
+    bp = band_peak(p, band_hz=(0.5, 20.0))
+    rows = evaluate_constraints(d, preset, settings)
+    return MethodRow(method=method, design=design, at_4hz=value_at(p, 4.0).magnitude,
+                     band_peak=bp.magnitude, band_peak_hz=bp.frequency_hz,
+                     evaluations=evaluations, wall_time=wall,
+                     feasible=all(r.satisfied for r in rows),
+                     violated=[r.name for r in rows if not r.satisfied], status=status)
+
+
+def run_optimisation_study(preset: Preset, rsm: RsmStudy, tag: TaguchiOnModel, *,
+                           starts: int = 8, seed: int = 0, progress=None
+                           ) -> list[MethodRow]:
+    """Baseline, RSM-QP, Taguchi, NLP and GA on one table.
+
+    The study's RSM and Taguchi results respect only the variable bounds,
+    so the NLP and GA first run like for like: the study's 4 Hz objective
+    over all seven variables within :data:`optim.constraints.DEFAULT_BOUNDS`
+    with only what the model needs (walls apart, isolator on its stable
+    branch). They then run with every design constraint, and a last NLP
+    minimises the 0.5-20 Hz band peak to show what the 4 Hz optimum leaves
+    elsewhere.
+    """
+    full = ConstraintSettings()
+    loose = ConstraintSettings.model_validity_only()
+    base = TAGUCHI_RUN1.as_dict()
+    rows = [_row("baseline (run 1)", base, preset, 1, 0.0, "-", full)]
+    t0 = time.perf_counter()
+
+    def confirm(actual: dict[str, float]) -> float:
+        return value_at(TAGUCHI_RUN1.replace(**actual).parameters(preset), 4.0).magnitude
+
+    qp = optimise_surface(rsm.surface, confirm=confirm)
+    rows.append(_row(f"RSM-QP ({qp.stats['path'].split(':')[0]}, cushion)",
+                     base | qp.design, preset, len(rsm.y) + 1, time.perf_counter() - t0,
+                     qp.status, full))
+    names = list(TAGUCHI_LEVELS)
+    best_run = dict(zip(names, map(float, tag.values[tag.result.best_run]), strict=True))
+    rows.append(_row("Taguchi best run", best_run, preset, len(tag.y), 0.0, "-", full))
+    pred = {n: TAGUCHI_LEVELS[n][tag.result.optimum_levels[DESIGN_SYMBOLS[n]]] for n in names}
+    rows.append(_row("Taguchi predicted optimum", pred, preset, len(tag.y) + 1, 0.0, "-",
+                     full))
+    runs = [("NLP 4 Hz, bounds only", Objective(), loose, "nlp"),
+            ("GA 4 Hz, bounds only", Objective(), loose, "ga"),
+            ("NLP 4 Hz, constrained", Objective(), full, "nlp"),
+            ("GA 4 Hz, constrained", Objective(), full, "ga"),
+            ("NLP band peak, constr.", Objective(kind="band_peak"), full, "nlp")]
+    for label, obj, settings, method in runs:
+        pb = DesignProblem(preset=preset, objective=obj, settings=settings)
+        res = (solve_nlp(pb, starts=starts, seed=seed, progress=progress) if method == "nlp"
+               else solve_ga(pb, seed=seed, progress=progress))
+        rows.append(_row(label, res.design, preset, res.evaluations, res.wall_time,
+                         res.status, full))
+    return rows
+
+
+@dataclass(frozen=True, slots=True)
 class StudyReport:
     """Results of :func:`run_study`."""
 
     baseline: list[BaselineRow]
     rsm: RsmStudy | None = None
     taguchi: TaguchiOnModel | None = None
+    methods: list[MethodRow] = field(default_factory=list)
     plot: Path | None = None
+    methods_plot: Path | None = None
     lines: list[str] = field(default_factory=list)
 
     def format(self) -> str:
@@ -155,9 +241,12 @@ class StudyReport:
             out += self._format_rsm(self.rsm)
         if self.taguchi:
             out += self._format_taguchi(self.taguchi)
+        if self.methods:
+            out += self._format_methods(self.methods)
         out += self.lines
-        if self.plot:
-            out.append(f"plot: {self.plot}")
+        for p in (self.plot, self.methods_plot):
+            if p:
+                out.append(f"plot: {p}")
         return "\n".join(out)
 
     @staticmethod
@@ -221,7 +310,33 @@ class StudyReport:
         return out
 
 
-def run_study(output_dir: str | Path | None = ".") -> StudyReport:
+    @staticmethod
+    def _format_methods(rows: list[MethodRow]) -> list[str]:
+        sym = [DESIGN_SYMBOLS[n] for n in DESIGN_VARIABLES]
+        out = ["", "== Methods on the physics model (study-calibrated): |Z5/Z0| at 4 Hz and "
+               "the 0.5-20 Hz band peak",
+               f"{'method':<26} {'4 Hz':>7} {'band pk':>8} {'at Hz':>6} {'evals':>6} "
+               f"{'time s':>7} {'feasible':>8}  " + " ".join(f"{s:>8}" for s in sym)]
+        for r in rows:
+            out.append(f"{r.method:<26} {r.at_4hz:7.4f} {r.band_peak:8.4f} "
+                       f"{r.band_peak_hz:6.2f} {r.evaluations:6d} {r.wall_time:7.2f} "
+                       f"{'yes' if r.feasible else 'no':>8}  "
+                       + " ".join(f"{r.design[n]:8.4g}" for n in DESIGN_VARIABLES))
+        out.append("feasible: every design constraint of optim.constraints holds")
+        for r in rows:
+            if r.violated:
+                out.append(f"note: {r.method} violates {', '.join(r.violated)}")
+        four = next((r for r in rows if r.method == "NLP 4 Hz, constrained"), None)
+        band = next((r for r in rows if r.method == "NLP band peak, constr."), None)
+        if four and band:
+            out.append(f"note: the 4 Hz optimum leaves a band peak of {four.band_peak:.4f} at "
+                       f"{four.band_peak_hz:.2f} Hz, {four.band_peak / band.band_peak:.2f}x the "
+                       f"band-peak optimum's {band.band_peak:.4f}, whose 4 Hz value is "
+                       f"{band.at_4hz:.4f}")
+        return out
+
+
+def run_study(output_dir: str | Path | None = ".", progress=None) -> StudyReport:
     """Run the study with built-in defaults.
 
     Parameters
@@ -239,10 +354,17 @@ def run_study(output_dir: str | Path | None = ".") -> StudyReport:
     cal = get_preset("study-calibrated")
     rsm = run_rsm_study(cal)
     tag = run_taguchi_study(cal)
-    plot = None
+    methods = run_optimisation_study(cal, rsm, tag, progress=progress)
+    plot = mplot = None
     if output_dir is not None:
         out = Path(output_dir)
         out.mkdir(parents=True, exist_ok=True)
         plot = plot_transmissibility(curves, out / "study_baseline.png",
                                      title="Baseline (Taguchi run 1): head / road")
-    return StudyReport(baseline=rows, rsm=rsm, taguchi=tag, plot=plot)
+        mplot = plot_transmissibility(
+            {r.method: Design(**r.design).parameters(cal) for r in methods
+             if r.method != "Taguchi predicted optimum"},
+            out / "study_methods.png", band_hz=(0.3, 30.0), peaks=False,
+            title="Head / road transmissibility: baseline and each optimum")
+    return StudyReport(baseline=rows, rsm=rsm, taguchi=tag, methods=methods, plot=plot,
+                       methods_plot=mplot)
