@@ -58,12 +58,9 @@ def solve_ga(problem: DesignProblem, *, pop_size: int = 40, generations: int = 6
             field="pop_size")
     t0 = time.perf_counter()
     name = problem.objective.describe()
-    if problem.contradictory:
-        bad = [f"bound:{n}" for n in problem.contradictory]
-        return SolveResult(method="ga", status="infeasible", success=False, design=None,
-                           objective=None, objective_name=name,
-                           message="contradictory bounds (low > high): " + ", ".join(bad),
-                           stats={"violated": bad})
+    infeasible = problem.contradiction_result("ga", t0)
+    if infeasible is not None:
+        return infeasible
     n_g = len(problem.table(problem.fixed.as_dict())) - 2 * len(problem.free)
     history: list[tuple[int, float | None]] = []
     count = [0]

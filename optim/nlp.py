@@ -67,6 +67,7 @@ class _Start:
     evaluations: int
     message: str
     lam_g: np.ndarray | None
+    wall_time: float
 
 
 class DesignNLP:
@@ -228,6 +229,7 @@ class DesignNLP:
 
     def _solve_one(self, u0: np.ndarray, deadline: float | None) -> _Start:
         pb = self.problem
+        t_start = time.perf_counter()
         alpha0 = self._start_alpha(u0)
         extra: list[float] = []
         x0 = list(u0) + [alpha0]
@@ -285,7 +287,7 @@ class DesignNLP:
         violation = max((r.violation for r in rows), default=0.0)
         return _Start(status=status, objective=objective, u=u, alpha=float(xs[len(pb.free)]),
                       violation=violation, iterations=iters, evaluations=evals,
-                      message=message, lam_g=lam)
+                      message=message, lam_g=lam, wall_time=time.perf_counter() - t_start)
 
     def _params_of(self, xs: np.ndarray):
         from .design import Design
@@ -326,16 +328,9 @@ class DesignNLP:
                                     field="starts")
         t0 = time.perf_counter()
         name = pb.objective.describe()
-        bad = pb.contradictory
-        if bad:
-            rows = [r for r in pb.table(pb.values(np.zeros(len(pb.free))))
-                    if not r.name.startswith("bound:")]
-            return SolveResult(
-                method="nlp", status="infeasible", success=False, design=None, objective=None,
-                objective_name=name, constraints=rows,
-                message="contradictory bounds (low > high): " + ", ".join(
-                    f"bound:{n}" for n in bad), wall_time=time.perf_counter() - t0,
-                stats={"violated": [f"bound:{n}" for n in bad]})
+        infeasible = pb.contradiction_result("nlp", t0)
+        if infeasible is not None:
+            return infeasible
         deadline = None if time_limit is None else t0 + float(time_limit)
         U0 = (latin_hypercube(len(pb.free), max(starts, 2), seed) + 1.0) / 2.0
         U0 = U0[:starts]
@@ -352,7 +347,8 @@ class DesignNLP:
               and r.violation <= 1e-8 and r.objective is not None]
         wall = time.perf_counter() - t0
         spread = [{"objective": r.objective, "status": r.status, "violation": r.violation,
-                   "iterations": r.iterations} for r in results]
+                   "iterations": r.iterations, "evaluations": r.evaluations,
+                   "wall_time": r.wall_time} for r in results]
         total_it = sum(r.iterations for r in results)
         total_ev = sum(r.evaluations for r in results)
         if ok:

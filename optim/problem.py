@@ -64,6 +64,12 @@ class DesignProblem:
             raise InvalidInputError(
                 f"free: expected names among {', '.join(DESIGN_VARIABLES)}, got {unknown}",
                 field="free")
+        if self.bounds is not DEFAULT_BOUNDS:
+            extra = [n for n in self.bounds if n not in free]
+            if extra:
+                raise InvalidInputError(
+                    f"bounds: expected bounds for free variables only, got {extra}",
+                    field=f"bounds.{extra[0]}")
         merged = {n: tuple(map(float, self.bounds.get(n, DEFAULT_BOUNDS[n]))) for n in free}
         check_bounds(merged)
         object.__setattr__(self, "bounds", merged)
@@ -72,6 +78,24 @@ class DesignProblem:
     def contradictory(self) -> list[str]:
         """Free variables whose low bound exceeds the high one."""
         return [n for n, (lo, hi) in self.bounds.items() if lo > hi]
+
+    def contradiction_result(self, method: str, t0: float):
+        """The ``infeasible`` result for contradictory bounds, or None."""
+        import time
+
+        from .result import SolveResult
+
+        bad = self.contradictory
+        if not bad:
+            return None
+        rows = [ConstraintRow(name=f"bound:{n}", value=self.bounds[n][0],
+                              bound=self.bounds[n][1], sense="<=", satisfied=False,
+                              active=False) for n in bad]
+        return SolveResult(
+            method=method, status="infeasible", success=False, design=None, objective=None,
+            objective_name=self.objective.describe(), constraints=rows,
+            message="contradictory bounds (low > high): " + ", ".join(r.name for r in rows),
+            wall_time=time.perf_counter() - t0)
 
     @property
     def lower(self) -> np.ndarray:

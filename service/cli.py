@@ -1,10 +1,12 @@
-"""The ``seatopt`` command line: evaluate, study, serve, openapi."""
+"""The ``seatopt`` command line: evaluate, optimise, study, serve, openapi."""
 
 from __future__ import annotations
 
 import argparse
+import contextlib
 import json
 import sys
+from collections.abc import Callable, Iterator
 from pathlib import Path
 
 import optim
@@ -32,11 +34,68 @@ def _evaluate(args: argparse.Namespace) -> int:
     return 0
 
 
+@contextlib.contextmanager
+def _progress(title: str, total: int | None = None) -> Iterator[Callable[[int], None] | None]:
+    """A progress bar on a terminal (alive-progress, pymoo's own), nothing otherwise."""
+    if not sys.stderr.isatty():
+        yield None
+        return
+    from alive_progress import alive_bar
+
+    with alive_bar(total, title=title, file=sys.stderr, enrich_print=False) as bar:
+        yield lambda _n: bar()
+
+
 def _study(args: argparse.Namespace) -> int:
     from optim.study import run_study
 
-    print(run_study(args.output_dir).format())
+    with _progress("study") as tick:
+        report = run_study(args.output_dir, progress=tick)
+    print(report.format())
     return 0
+
+
+def _optimise(args: argparse.Namespace) -> int:
+    import dataclasses
+
+    from optim.constraints import ConstraintSettings
+    from optim.objectives import Objective
+    from optim.optimise import optimise, result_dict
+    from optim.problem import DesignProblem
+
+    preset = optim.get_preset(args.preset)
+    if args.supported_mass is not None:
+        preset = dataclasses.replace(preset, supported_mass=args.supported_mass)
+    free = tuple(args.free.split(",")) if args.free else optim.DESIGN_VARIABLES
+    bounds = {name: (lo, hi) for name, lo, hi in (args.bound or [])}
+    problem = DesignProblem(
+        preset=preset, free=free, bounds=bounds or {},
+        objective=Objective(kind=args.objective, frequency_hz=args.frequency,
+                            band_hz=(args.band[0], args.band[1])),
+        settings=ConstraintSettings.model_validity_only() if args.bounds_only
+        else ConstraintSettings())
+    total = args.starts if args.method == "nlp" else args.generations \
+        if args.method == "ga" else None
+    with _progress(args.method, total) as tick:
+        res = optimise(problem, args.method, seed=args.seed, starts=args.starts,
+                       generations=args.generations, pop_size=args.pop_size,
+                       time_limit=args.time_limit, progress=tick)
+    print(f"{res.method}: {res.status} ({res.message})")
+    print(f"objective: {res.objective_name} = "
+          + ("n/a" if res.objective is None else f"{res.objective:.6g}"))
+    if res.design:
+        for n in optim.DESIGN_VARIABLES:
+            print(f"  {optim.DESIGN_SYMBOLS[n]:<6} {n:<18} {res.design[n]:.6g}")
+    active = [c.name for c in res.constraints if c.active]
+    print(f"active constraints: {', '.join(active) or 'none'}")
+    if res.violated:
+        print(f"violated constraints: {', '.join(res.violated)}")
+    print(f"evaluations {res.evaluations}, iterations {res.iterations}, "
+          f"wall time {res.wall_time:.2f} s")
+    if args.json:
+        Path(args.json).write_text(json.dumps(result_dict(res), indent=2) + "\n")
+        print(f"json: {args.json}")
+    return 0 if res.success else 1
 
 
 def _serve(args: argparse.Namespace) -> int:
@@ -67,6 +126,13 @@ def _kv(text: str) -> tuple[str, float]:
     return name, float(value)
 
 
+def _bound_part(text: str) -> str | float:
+    try:
+        return float(text)
+    except ValueError:
+        return text
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser (exposed for tests and docs)."""
     ap = argparse.ArgumentParser(prog="seatopt", description=__doc__)
@@ -82,6 +148,29 @@ def build_parser() -> argparse.ArgumentParser:
     ev.add_argument("--stop", type=float, default=20.0, help="band stop, Hz")
     ev.add_argument("--plot", default="transmissibility.png", help="PNG path ('' for none)")
     ev.set_defaults(func=_evaluate)
+    op = sub.add_parser("optimise", help="optimise the design (nlp, ga, rsm-qp, taguchi)")
+    op.add_argument("--method", default="nlp", choices=("nlp", "ga", "rsm-qp", "taguchi"))
+    op.add_argument("--preset", default="study-calibrated", choices=optim.PRESET_NAMES)
+    op.add_argument("--objective", default="at_frequency", choices=("at_frequency",
+                                                                    "band_peak"))
+    op.add_argument("--frequency", type=float, default=4.0, help="target frequency, Hz")
+    op.add_argument("--band", type=float, nargs=2, default=(0.5, 20.0), metavar=("LOW", "HIGH"),
+                    help="band of the peak objective, Hz")
+    op.add_argument("--free", default="", help="comma-separated design variables (default "
+                    "all seven)")
+    op.add_argument("--bound", nargs=3, action="append", metavar=("NAME", "LOW", "HIGH"),
+                    type=_bound_part, help="bounds of a free variable; repeatable")
+    op.add_argument("--bounds-only", action="store_true",
+                    help="only the model-validity constraints (like the study's RSM/Taguchi)")
+    op.add_argument("--supported-mass", type=float, default=None, help="load on the "
+                    "isolators, kg")
+    op.add_argument("--seed", type=int, default=0)
+    op.add_argument("--starts", type=int, default=8, help="NLP multistart count")
+    op.add_argument("--generations", type=int, default=60, help="GA generations")
+    op.add_argument("--pop-size", type=int, default=40, help="GA population")
+    op.add_argument("--time-limit", type=float, default=None, help="solver wall time, s")
+    op.add_argument("--json", default=None, help="write the result as JSON to this file")
+    op.set_defaults(func=_optimise)
     st = sub.add_parser("study", help="run the whole study on built-in defaults")
     st.add_argument("--output-dir", default="seatopt-study", help="where plots go")
     st.set_defaults(func=_study)

@@ -14,3 +14,6 @@ class Settings(BaseSettings):
 
     max_grid_points: int = 20_000
     """Largest frequency grid accepted by /v1/evaluate."""
+
+    max_solver_seconds: float = 120.0
+    """Largest per-request solver wall time of /v1/optimise."""

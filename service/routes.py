@@ -2,12 +2,19 @@
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 from fastapi import APIRouter, Depends, Request
 
 import optim
 from optim import experiments as exp
+from optim.constraints import ConstraintSettings
 from optim.doe import DesignSpace, Factor, assign_levels
+from optim.objectives import Objective
+from optim.optimise import optimise as run_optimise
+from optim.optimise import result_dict
+from optim.problem import DesignProblem
 from optim.rsm import ResponseSurface, sequential_model_ss
 from optim.taguchi import analyse
 
@@ -16,7 +23,8 @@ from .schemas import (
     AnovaRequest, AnovaResponse, AnovaRowOut, CanonicalOut, CoefficientOut, CurveOut,
     DoeRequest, DoeResponse, EvaluateRequest, EvaluateResponse, FactorIn, FitStatisticsOut,
     Health, LevelTableOut, MatricesOut, ModeOut, ModelEvaluationIn, PeakOut, Problem,
-    SequentialOut, TaguchiAnovaOut, TaguchiRequest, TaguchiResponse,
+    OptimiseRequest, OptimiseResponse, SequentialOut, TaguchiAnovaOut, TaguchiRequest,
+    TaguchiResponse,
 )
 
 __all__ = ["router"]
@@ -258,3 +266,28 @@ def taguchi(req: TaguchiRequest) -> TaguchiResponse:
         predicted_sn_db=res.predicted_sn, best_run=res.best_run, confirmation=confirmation,
         notes=res.notes,
     )
+
+
+@router.post("/v1/optimise", response_model=OptimiseResponse, responses=_ERRORS,
+             tags=["optimise"])
+def optimise(req: OptimiseRequest, cfg: Settings = Depends(settings)) -> OptimiseResponse:
+    """Optimise the design; infeasible or failed solves are a 200 with a status."""
+    if req.time_limit_s > cfg.max_solver_seconds:
+        raise optim.InvalidInputError(
+            f"time_limit_s: expected at most {cfg.max_solver_seconds}, got {req.time_limit_s}",
+            field="time_limit_s")
+    preset = optim.get_preset(req.preset)
+    if req.supported_mass is not None:
+        preset = dataclasses.replace(preset, supported_mass=req.supported_mass)
+    c = req.constraints
+    cs = (ConstraintSettings.model_validity_only() if c.mode == "model-validity" else
+          ConstraintSettings(**c.model_dump(exclude={"mode"})))
+    problem = DesignProblem(
+        preset=preset, free=tuple(req.free) if req.free else optim.DESIGN_VARIABLES,
+        bounds=req.bounds or {}, objective=Objective(**req.objective.model_dump()),
+        fixed=optim.Design(**req.fixed.model_dump()) if req.fixed else optim.TAGUCHI_RUN1,
+        settings=cs)
+    res = run_optimise(problem, req.method, seed=req.seed, starts=req.starts,
+                       pop_size=req.pop_size, generations=req.generations,
+                       time_limit=req.time_limit_s)
+    return OptimiseResponse(**result_dict(res))

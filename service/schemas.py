@@ -417,3 +417,96 @@ class TaguchiResponse(BaseModel):
     confirmation: float | None = Field(description="Model response at the predicted optimum "
                                        "(model evaluation only).")
     notes: list[str] = Field(description="Notes.")
+
+
+# -- optimisation -------------------------------------------------------------------
+
+
+class ObjectiveIn(BaseModel):
+    """Objective of the optimisation."""
+
+    model_config = _STRICT
+    kind: Literal["at_frequency", "band_peak"] = Field(
+        "at_frequency", description="|Z_dof/Z_ref| at frequency_hz, or its peak over band_hz.")
+    frequency_hz: float = Field(4.0, gt=0, description="Target frequency, Hz.")
+    band_hz: tuple[float, float] = Field((0.5, 20.0), description="Band (low, high), Hz.")
+    dof: DofName = Field("head", description="Degree of freedom.")
+    reference: Literal["road", "floor"] = Field("road", description="Reference motion.")
+    grid_points: int = Field(200, ge=10, le=2000, description="Grid of the band-peak epigraph.")
+
+
+class ConstraintsIn(BaseModel):
+    """Design constraint settings (defaults documented in optim.constraints)."""
+
+    model_config = _STRICT
+    mode: Literal["full", "model-validity"] = Field(
+        "full", description="`full`: every design constraint; `model-validity`: only walls "
+        "apart and a stable isolator (like the study's RSM and Taguchi).")
+    min_wall_thickness: float = Field(0.8e-3, gt=0, description="Smallest wall t, m.")
+    min_feature_size: float = Field(0.8e-3, gt=0, description="Smallest d and L, m.")
+    max_thickness_ratio: float = Field(0.5, gt=0, description="Largest t/l.")
+    max_slenderness: float = Field(20.0, gt=0, description="Largest l/t.")
+    min_wall_gap: float = Field(0.05, ge=0, description="Smallest d/l + 2 sin(phi).")
+    min_load_margin: float = Field(0.1, ge=0, lt=1, description="Smallest 1 - W/F_max.")
+    stroke: float = Field(0.03, gt=0, description="Largest suspension static deflection, m.")
+    max_cushion_compression: float = Field(
+        0.25, gt=0, description="Largest cushion static compression / height.")
+
+
+class OptimiseRequest(BaseModel):
+    """Optimise the cushion and suspension geometry."""
+
+    model_config = _STRICT
+    method: Literal["nlp", "ga", "rsm-qp", "taguchi"] = Field(
+        "nlp", description="CasADi/IPOPT NLP, pymoo GA, RSM quadratic by QP, or Taguchi.")
+    preset: Literal["literature", "study-calibrated"] = Field(
+        "study-calibrated", description="Preset supplying the non-design parameters.")
+    objective: ObjectiveIn = Field(default_factory=ObjectiveIn, description="Objective.")
+    free: list[DesignVariable] | None = Field(
+        None, description="Variables to optimise (default all seven).")
+    bounds: dict[DesignVariable, tuple[float, float]] = Field(
+        default_factory=dict, description="(low, high) per free variable, SI (theta in "
+        "degrees); defaults documented in optim.constraints.DEFAULT_BOUNDS.")
+    fixed: DesignIn | None = Field(None, description="Values of the variables not free "
+                                   "(default the study's Taguchi run 1).")
+    constraints: ConstraintsIn = Field(default_factory=ConstraintsIn,
+                                       description="Constraint settings.")
+    supported_mass: float | None = Field(None, gt=0, description="Mass carried by the six "
+                                         "isolators, kg (default the preset's 120 kg).")
+    seed: int = Field(0, ge=0, description="Seed of the multistart sample or the GA.")
+    starts: int = Field(8, ge=1, le=64, description="NLP multistart count.")
+    pop_size: int = Field(40, ge=4, le=400, description="GA population.")
+    generations: int = Field(60, ge=1, le=1000, description="GA generations.")
+    time_limit_s: float = Field(60.0, gt=0, description="Solver wall-time limit, s "
+                                "(at most the service limit, default 120 s).")
+
+
+class ConstraintOut(BaseModel):
+    """A constraint at the solution."""
+
+    name: str = Field(description="Constraint name; `bound:<variable>` for bounds.")
+    value: float | None = Field(description="Constrained quantity (null if infinite).")
+    bound: float = Field(description="Bound.")
+    sense: Literal["<=", ">="] = Field(description="value sense bound.")
+    satisfied: bool = Field(description="Holds.")
+    active: bool = Field(description="At its bound.")
+    multiplier: float | None = Field(description="Lagrange multiplier (NLP).")
+
+
+class OptimiseResponse(BaseModel):
+    """Result of an optimisation (200 also when infeasible or failed)."""
+
+    method: str = Field(description="Method used.")
+    status: str = Field(description="optimal, acceptable, infeasible, max_iterations, "
+                        "time_limit or failed.")
+    success: bool = Field(description="A feasible optimum was found.")
+    design: dict[str, float] | None = Field(description="Design variables, SI (theta deg).")
+    objective: float | None = Field(description="Objective on the model, dimensionless.")
+    objective_name: str = Field(description="What the objective is.")
+    constraints: list[ConstraintOut] = Field(description="Constraint table.")
+    violated: list[str] = Field(description="Names of violated constraints.")
+    message: str = Field(description="Solver message or reason.")
+    iterations: int = Field(description="Iterations / generations.")
+    evaluations: int = Field(description="Model evaluations.")
+    wall_time: float = Field(description="Wall time, s.")
+    stats: dict = Field(description="Method-specific diagnostics.")

@@ -24,3 +24,19 @@ def test_study_runs_on_defaults(tmp_path, capsys):
     out = capsys.readouterr().out
     assert "study-calibrated" in out and "+21.92 dB" in out
     assert (tmp_path / "study_baseline.png").exists()
+
+
+def test_optimise_writes_json(tmp_path, capsys):
+    import json
+
+    out = tmp_path / "r.json"
+    assert main(["optimise", "--free", "spring_stiffness,theta_deg", "--starts", "2",
+                 "--json", str(out)]) == 0
+    body = json.loads(out.read_text())
+    assert body["status"] == "optimal" and set(body["design"]) >= {"spring_stiffness"}
+    assert "optimal" in capsys.readouterr().out
+
+
+def test_optimise_infeasible_exit_code(capsys):
+    assert main(["optimise", "--bound", "spring_stiffness", "9e4", "3e4"]) == 1
+    assert "bound:spring_stiffness" in capsys.readouterr().out

@@ -35,9 +35,11 @@ def test_gradients_match_finite_differences():
             h = 1e-6
             e = np.zeros(7)
             e[i] = h
-            fd = (nlp.objective_squared(u + e, alpha) - nlp.objective_squared(u - e, alpha)) / (2 * h)
+            fd = (nlp.objective_squared(u + e, alpha)
+                  - nlp.objective_squared(u - e, alpha)) / (2 * h)
             assert gu[i] == pytest.approx(fd, rel=1e-6, abs=1e-10)
-        fd = (nlp.objective_squared(u, alpha + 1e-7) - nlp.objective_squared(u, alpha - 1e-7)) / 2e-7
+        fd = (nlp.objective_squared(u, alpha + 1e-7)
+              - nlp.objective_squared(u, alpha - 1e-7)) / 2e-7
         assert ga == pytest.approx(fd, rel=1e-6)
 
 

@@ -45,3 +45,22 @@ def test_taguchi_golden_values(tag):
     assert res.best_run == 4 and tag.y[4] == pytest.approx(0.3535, abs=1e-3)
     assert tag.confirmation == pytest.approx(res.predicted_mean, rel=1e-9)
     assert tag.values.shape == (8, 7) and list(TAGUCHI_LEVELS)[0] == "beam_length"
+
+
+def test_nlp_beats_every_method_on_the_same_objective(calibrated, rsm, tag):
+    from optim.study import run_optimisation_study
+
+    rows = {r.method.split(" (")[0] if r.method.startswith("RSM") else r.method: r
+            for r in run_optimisation_study(calibrated, rsm, tag, starts=8)}
+    nlp = rows["NLP 4 Hz, bounds only"]
+    for other in ("RSM-QP", "Taguchi best run", "Taguchi predicted optimum",
+                  "GA 4 Hz, bounds only"):
+        assert nlp.at_4hz <= rows[other].at_4hz, other
+    assert rows["NLP 4 Hz, constrained"].at_4hz <= rows["GA 4 Hz, constrained"].at_4hz
+    assert rows["NLP 4 Hz, constrained"].feasible and rows["GA 4 Hz, constrained"].feasible
+    band = rows["NLP band peak, constr."]
+    assert band.band_peak <= rows["NLP 4 Hz, constrained"].band_peak
+    # golden values (README table)
+    assert nlp.at_4hz == pytest.approx(0.01654, abs=1e-4)
+    assert rows["NLP 4 Hz, constrained"].at_4hz == pytest.approx(0.31261, abs=1e-4)
+    assert band.band_peak == pytest.approx(1.63945, abs=1e-4)

@@ -1,0 +1,181 @@
+"""One entry point for every optimisation method, shared by the CLI and the API.
+
+``optimise(problem, method)`` with ``method`` in {"nlp", "ga", "rsm-qp",
+"taguchi"} returns a :class:`~optim.result.SolveResult`:
+
+* ``nlp``: :func:`optim.nlp.solve_nlp` (CasADi/IPOPT, multistart);
+* ``ga``: :func:`optim.ga.solve_ga` (pymoo);
+* ``rsm-qp``: a rotatable CCD over the free variables (axial points on the
+  bounds) evaluated on the model, a quadratic fit, and its optimum by
+  :func:`optim.qp.optimise_surface`, confirmed on the model;
+* ``taguchi``: a two-level orthogonal array (L4, L8, L12 or L16 by the
+  number of free variables) at the bounds, the better of its best run and
+  its predicted optimum, confirmed on the model.
+
+Each result's constraint table uses the problem's constraints, so a method
+that ignores them (RSM, Taguchi) reports which its design violates.
+"""
+
+from __future__ import annotations
+
+import time
+from typing import Any, Literal
+
+import numpy as np
+
+from .doe import DesignSpace, Factor
+from .errors import InvalidInputError
+from .experiments import build_design, rsm_on_model, taguchi_on_model
+from .ga import solve_ga
+from .nlp import solve_nlp
+from .problem import DesignProblem
+from .qp import optimise_surface
+from .result import SolveResult
+
+__all__ = ["METHODS", "optimise", "result_dict"]
+
+Method = Literal["nlp", "ga", "rsm-qp", "taguchi"]
+METHODS: tuple[str, ...] = ("nlp", "ga", "rsm-qp", "taguchi")
+
+
+def optimise(problem: DesignProblem, method: Method = "nlp", *, seed: int = 0,
+             starts: int = 8, pop_size: int = 40, generations: int = 60,
+             time_limit: float | None = None, ccd_center: int = 6,
+             progress: Any = None) -> SolveResult:
+    """Optimise a design problem with a named method.
+
+    Parameters
+    ----------
+    problem : DesignProblem
+    method : {"nlp", "ga", "rsm-qp", "taguchi"}
+    seed : int
+        Seed of the multistart sample or of the GA.
+    starts : int
+        NLP starts.
+    pop_size, generations : int
+        GA settings.
+    time_limit : float, s, optional
+        Wall-clock budget (NLP and GA).
+    ccd_center : int
+        Centre points of the RSM's CCD.
+    progress : callable, optional
+        Called after each start (NLP) or generation (GA).
+    """
+    if method not in METHODS:
+        raise InvalidInputError(f"method: expected one of {', '.join(METHODS)}, got "
+                                f"{method!r}", field="method")
+    if method == "nlp":
+        return solve_nlp(problem, starts=starts, seed=seed, time_limit=time_limit,
+                         progress=progress)
+    if method == "ga":
+        return solve_ga(problem, pop_size=pop_size, generations=generations, seed=seed,
+                        time_limit=time_limit, progress=progress)
+    infeasible = problem.contradiction_result(method, time.perf_counter())
+    if infeasible is not None:
+        return infeasible
+    return (_rsm_qp(problem, ccd_center) if method == "rsm-qp" else _taguchi(problem))
+
+
+def _finish(problem: DesignProblem, method: str, design: dict[str, float], evaluations: int,
+            t0: float, stats: dict[str, Any], message: str) -> SolveResult:
+    x = problem.fixed.as_dict() | design
+    rows = problem.table(x)
+    feasible = all(r.satisfied for r in rows)
+    violated = [r.name for r in rows if not r.satisfied]
+    return SolveResult(
+        method=method, status="optimal" if feasible else "infeasible", success=feasible,
+        design=x, objective=problem.design_objective(x),
+        objective_name=problem.objective.describe(), constraints=rows,
+        message=message + ("" if feasible else "; violates " + ", ".join(violated)),
+        evaluations=evaluations, wall_time=time.perf_counter() - t0, stats=stats)
+
+
+def _unbuildable(method: str, problem: DesignProblem, exc: InvalidInputError, t0: float
+                 ) -> SolveResult:
+    """A design of experiments with runs the model cannot build is a result."""
+    if exc.field != "runs":
+        raise exc
+    return SolveResult(method=method, status="infeasible", success=False, design=None,
+                       objective=None, objective_name=problem.objective.describe(),
+                       message=f"the experiment cannot be run on the model: {exc}",
+                       wall_time=time.perf_counter() - t0, stats={"violated": ["runs"]})
+
+
+def _rsm_qp(problem: DesignProblem, center: int) -> SolveResult:
+    t0 = time.perf_counter()
+    if len(problem.free) < 2:
+        raise InvalidInputError("free: expected at least 2 variables for rsm-qp",
+                                field="free")
+    space = DesignSpace(tuple(Factor(name=n, low=problem.bounds[n][0],
+                                     high=problem.bounds[n][1]) for n in problem.free))
+    built = build_design(space, "ccd", alpha="rotatable", center=center, bounds_at="axial")
+    try:
+        _, rs = rsm_on_model(built, problem.preset, problem.objective, problem.fixed)
+    except InvalidInputError as exc:
+        return _unbuildable("rsm-qp", problem, exc, t0)
+
+    def confirm(actual: dict[str, float]) -> float | None:
+        return problem.design_objective(problem.fixed.as_dict() | actual)
+
+    qp = optimise_surface(rs, confirm=confirm)
+    if qp.design is None:
+        return qp
+    stats = dict(qp.stats) | {"ccd_runs": len(built.coded),
+                              "r2": rs.fit_statistics().r2}
+    return _finish(problem, "rsm-qp", qp.design, len(built.coded) + 1, t0, stats,
+                   f"RSM optimum by {qp.stats['path']}")
+
+
+def _taguchi(problem: DesignProblem) -> SolveResult:
+    t0 = time.perf_counter()
+    k = len(problem.free)
+    array = next((a for a, n in (("L4", 3), ("L8", 7), ("L12", 11), ("L16", 15)) if k <= n),
+                 None)
+    if array is None:
+        raise InvalidInputError(f"free: expected at most 15 variables, got {k}", field="free")
+    levels = {n: problem.bounds[n] for n in problem.free}
+    try:
+        run = taguchi_on_model(array, levels, problem.preset, spec=problem.objective,
+                               base=problem.fixed)
+    except InvalidInputError as exc:
+        return _unbuildable("taguchi", problem, exc, t0)
+    best = dict(zip(problem.free, map(float, run.values[run.result.best_run]), strict=True))
+    pred = {n: float(levels[n][run.result.optimum_levels[n]]) for n in problem.free}
+    y_best = float(run.y[run.result.best_run])
+    use_pred = run.confirmation < y_best
+    stats = {"array": array, "best_run": run.result.best_run, "best_run_value": y_best,
+             "predicted_mean": run.result.predicted_mean, "confirmation": run.confirmation,
+             "effects": {t.factor: t.effect for t in run.result.tables},
+             "ranks": {t.factor: t.rank_mean for t in run.result.tables},
+             "used": "predicted optimum" if use_pred else "best run"}
+    return _finish(problem, "taguchi", pred if use_pred else best, len(run.y) + 1, t0,
+                   stats, f"Taguchi {array} {stats['used']}")
+
+
+def _jsonable(v: Any) -> Any:
+    """Numbers and containers as plain JSON values (NaN/inf -> None)."""
+    if isinstance(v, dict):
+        return {str(k): _jsonable(x) for k, x in v.items()}
+    if isinstance(v, (list, tuple)):
+        return [_jsonable(x) for x in v]
+    if isinstance(v, (np.floating, float)):
+        return float(v) if np.isfinite(v) else None
+    if isinstance(v, np.integer):
+        return int(v)
+    if isinstance(v, np.ndarray):
+        return _jsonable(v.tolist())
+    return v
+
+
+def result_dict(res: SolveResult) -> dict[str, Any]:
+    """A SolveResult as a JSON-ready dict."""
+    return _jsonable({
+        "method": res.method, "status": res.status, "success": res.success,
+        "design": res.design, "objective": res.objective,
+        "objective_name": res.objective_name,
+        "constraints": [{"name": c.name, "value": c.value, "bound": c.bound, "sense": c.sense,
+                         "satisfied": c.satisfied, "active": c.active,
+                         "multiplier": c.multiplier} for c in res.constraints],
+        "violated": res.violated, "message": res.message, "iterations": res.iterations,
+        "evaluations": res.evaluations, "wall_time": res.wall_time, "stats": res.stats,
+    })
