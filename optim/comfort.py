@@ -304,14 +304,15 @@ def comfort_metrics(a: np.ndarray, fs: float, *, kind: Weighting = "Wk",
 def seat_from_signals(seat: np.ndarray, base: np.ndarray, fs: float,
                       kind: Weighting = "Wk") -> float:
     """SEAT = a_w(seat) / a_w(base) (ISO 10326-1), from two accelerations."""
-    s, fs = _signal(seat, fs, "seat")
-    b, _ = _signal(base, fs, "base")
+    s, fs = _signal(seat, fs, "signal")
+    b, _ = _signal(base, fs, "base_signal")
     if s.size != b.size:
-        raise InvalidInputError(f"base: expected {s.size} samples like the seat signal, got "
-                                f"{b.size}", field="base")
+        raise InvalidInputError(f"base_signal: expected {s.size} samples like the seat "
+                                f"signal, got {b.size}", field="base_signal")
     ab = float(np.sqrt(np.mean(weight_signal(b, fs, kind) ** 2)))
     if ab == 0:
-        raise InvalidInputError("base: expected a non-zero base vibration", field="base")
+        raise InvalidInputError("base_signal: expected a non-zero base vibration",
+                                field="base_signal")
     return float(np.sqrt(np.mean(weight_signal(s, fs, kind) ** 2))) / ab
 
 

@@ -37,6 +37,7 @@ from .doe import latin_hypercube
 from .errors import InvalidInputError, SolverError
 from .isolator import STANDARD_GRAVITY, qzs_angle, rhombus_force, rhombus_stiffness
 from .model import DOF_NAMES, SystemParameters
+from .objectives import COMFORT_KINDS
 from .problem import DesignProblem
 from .response import band_peak
 from .result import SolveResult
@@ -106,8 +107,11 @@ class DesignNLP:
         nf = len(pb.free)
         obj = pb.objective
         band = obj.kind == "band_peak"
-        n_freq = (int(obj.grid_points) + _REFINE_SLOTS) if band else 1
+        comfort = obj.kind in COMFORT_KINDS
+        n_freq = ((int(obj.grid_points) + _REFINE_SLOTS) if band else
+                  obj.quadrature()[0].size if comfort else 1)
         self._n_freq = n_freq
+        self._comfort = comfort
 
         # per-frequency |T|^2 as an SX function of (x7, alpha, f)
         xs = ca.SX.sym("x", 7)
@@ -130,6 +134,7 @@ class DesignNLP:
         p_hi = ca.MX.sym("hi", nf)
         p_fix = ca.MX.sym("fixed", 7)
         p_f = ca.MX.sym("freq", n_freq)
+        p_c = ca.MX.sym("quad", n_freq if comfort else 0)
         xfree = p_lo + u * (p_hi - p_lo)
         x7 = [xfree[pb.free.index(n)] if n in pb.free else p_fix[i]
               for i, n in enumerate(DESIGN_VARIABLES)]
@@ -150,13 +155,17 @@ class DesignNLP:
             x = ca.vertcat(u, alpha, s)
             f = s
             g = ca.vertcat(g_eq, g_branch, g_shared, mags - s)
+        elif comfort:
+            x = ca.vertcat(u, alpha)
+            f = ca.dot(p_c, mags)  # a_w^2
+            g = ca.vertcat(g_eq, g_branch, g_shared)
         else:
             x = ca.vertcat(u, alpha)
             f = mags[0]
             g = ca.vertcat(g_eq, g_branch, g_shared)
         self._ng = int(g.shape[0])
         self._band = band
-        p = ca.vertcat(p_lo, p_hi, p_fix, p_f)
+        p = ca.vertcat(p_lo, p_hi, p_fix, p_f, p_c)
         opts = {
             "print_time": False,
             "ipopt.print_level": 0,
@@ -197,14 +206,17 @@ class DesignNLP:
     def _pvec(self, extra_freqs: list[float]) -> np.ndarray:
         pb = self.problem
         fixed = np.array([pb.fixed.as_dict()[n] for n in DESIGN_VARIABLES])
+        quad = np.zeros(0)
         if self._band:
             grid = pb.objective.grid()
             slots = list(extra_freqs[-_REFINE_SLOTS:])
             slots += [grid[len(grid) // 2]] * (_REFINE_SLOTS - len(slots))
             freqs = np.concatenate([grid, slots])
+        elif self._comfort:
+            freqs, quad = pb.objective.quadrature()
         else:
             freqs = np.array([pb.objective.frequency_hz])
-        return np.concatenate([pb.lower, pb.upper, fixed, freqs])
+        return np.concatenate([pb.lower, pb.upper, fixed, freqs, quad])
 
     def gradient(self, u: np.ndarray, alpha: float) -> tuple[float, np.ndarray, float]:
         """``|T|^2`` at the objective's first frequency and its exact gradient

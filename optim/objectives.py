@@ -1,9 +1,20 @@
 """Objectives of design optimisation and experiments, one definition.
 
-An :class:`Objective` names a scalar response of the model: the head/road
-magnitude at a frequency (the study's 4 Hz), or its peak over a band
-(default 0.5-20 Hz). :func:`objective_values` evaluates it exactly for a
-batch of parameter sets (band peaks refined on the exact model).
+An :class:`Objective` names a scalar response of the model:
+
+* ``at_frequency``: the head/road magnitude at a frequency (the study's 4 Hz);
+* ``band_peak``: its peak over a band (default 0.5-20 Hz);
+* ``weighted_rms``: the ISO 2631-1 weighted r.m.s. acceleration of the DOF
+  on an ISO 8608 road at a speed, from the road PSD (m/s^2);
+* ``vdv``: its Gaussian VDV estimate ``(3 T)^(1/4) a_w`` over the daily
+  duration (m/s^1.75);
+* ``a8``: the daily exposure ``a_w sqrt(T / 8 h)`` (m/s^2).
+
+The three comfort objectives are monotone in ``a_w^2``, a weighted sum of
+``|Z_dof/Z0|^2`` over a frequency grid (:meth:`Objective.quadrature`), so
+the NLP keeps exact gradients. :func:`objective_values` evaluates any
+objective exactly for a batch of parameter sets (band peaks refined on the
+exact model).
 """
 
 from __future__ import annotations
@@ -14,14 +25,20 @@ from typing import Literal
 
 import numpy as np
 
+from ._validate import check_positive
+from .comfort import weighting
 from .errors import InvalidInputError
 from .model import DOF_NAMES, SystemParameters
 from .response import band_peak, frequency_grid, frequency_response
+from .road import DEFAULT_BAND, class_gd0, temporal_psd
 
-__all__ = ["OBJECTIVE_KINDS", "Objective", "STUDY_OBJECTIVE", "objective_values"]
+__all__ = [
+    "OBJECTIVE_KINDS", "COMFORT_KINDS", "Objective", "STUDY_OBJECTIVE", "objective_values",
+]
 
-ObjectiveKind = Literal["at_frequency", "band_peak"]
-OBJECTIVE_KINDS: tuple[str, ...] = ("at_frequency", "band_peak")
+ObjectiveKind = Literal["at_frequency", "band_peak", "weighted_rms", "vdv", "a8"]
+OBJECTIVE_KINDS: tuple[str, ...] = ("at_frequency", "band_peak", "weighted_rms", "vdv", "a8")
+COMFORT_KINDS: tuple[str, ...] = ("weighted_rms", "vdv", "a8")
 
 
 @dataclass(frozen=True, slots=True, kw_only=True)
@@ -42,7 +59,16 @@ class Objective:
     reference : {"road", "floor"}
     grid_points : int
         Log-spaced frequencies on which optimisers impose the band peak
-        (active peaks are then refined on the exact model).
+        (active peaks are then refined on the exact model), or of the
+        comfort integral.
+    road_class : {"A", ..., "H"}
+        ISO 8608 class of the comfort objectives (default C).
+    speed : float, m/s
+        Vehicle speed of the comfort objectives (default 20).
+    weighting : {"Wk", "Wd", "Wb"}
+        ISO 2631-1 weighting (default Wk, vertical).
+    daily_duration : float, s
+        Exposure per day for ``vdv`` and ``a8`` (default 8 h).
     """
 
     kind: ObjectiveKind = "at_frequency"
@@ -51,6 +77,10 @@ class Objective:
     dof: str = "head"
     reference: Literal["road", "floor"] = "road"
     grid_points: int = 200
+    road_class: str = "C"
+    speed: float = 20.0
+    weighting: str = "Wk"
+    daily_duration: float = 8 * 3600.0
 
     def __post_init__(self) -> None:
         if self.kind not in OBJECTIVE_KINDS:
@@ -77,6 +107,19 @@ class Objective:
             raise InvalidInputError(
                 f"objective.grid_points: expected 10..5000, got {self.grid_points}",
                 field="objective.grid_points")
+        if self.kind in COMFORT_KINDS:
+            if self.reference != "road":
+                raise InvalidInputError(
+                    "objective.reference: expected 'road' for a comfort objective",
+                    field="objective.reference")
+            try:
+                class_gd0(self.road_class)
+                check_positive("speed", self.speed)
+                check_positive("daily_duration", self.daily_duration)
+                weighting(1.0, self.weighting)
+            except InvalidInputError as exc:
+                raise InvalidInputError(f"objective.{exc.field}: {exc}",
+                                        field=f"objective.{exc.field}") from None
 
     def grid(self) -> np.ndarray:
         """The band's log-spaced grid, Hz."""
@@ -87,7 +130,39 @@ class Objective:
         what = f"|Z_{self.dof}/Z_{'0' if self.reference == 'road' else '6'}|"
         if self.kind == "at_frequency":
             return f"{what} at {self.frequency_hz:g} Hz"
-        return f"peak {what} over {self.band_hz[0]:g}-{self.band_hz[1]:g} Hz"
+        if self.kind == "band_peak":
+            return f"peak {what} over {self.band_hz[0]:g}-{self.band_hz[1]:g} Hz"
+        road = (f"{self.dof} acceleration, {self.weighting}, class {self.road_class} road at "
+                f"{self.speed:g} m/s")
+        if self.kind == "weighted_rms":
+            return f"weighted r.m.s. {road}, m/s^2"
+        hours = f"{self.daily_duration / 3600:g} h"
+        return (f"VDV over {hours}, {road}, m/s^1.75" if self.kind == "vdv"
+                else f"A(8) for {hours}, {road}, m/s^2")
+
+    def quadrature(self) -> tuple[np.ndarray, np.ndarray]:
+        """Frequencies (Hz) and weights ``c`` with ``a_w^2 = sum c |Z/Z0|^2``.
+
+        The road band ISO 8608 0.011-2.83 cycles/m at the speed, capped at
+        80 Hz; trapezoidal weights times ``(2 pi f)^4 Gq(f) |W(f)|^2``.
+        """
+        lo, hi = DEFAULT_BAND[0] * self.speed, min(DEFAULT_BAND[1] * self.speed, 80.0)
+        f = frequency_grid(lo, hi, max(int(self.grid_points), 400))
+        tw = np.zeros(f.size)
+        df = np.diff(f)
+        tw[:-1] += df / 2
+        tw[1:] += df / 2
+        c = (tw * (2 * np.pi * f) ** 4 * temporal_psd(f, self.speed, self.road_class)
+             * np.abs(weighting(f, self.weighting)) ** 2)
+        return f, c
+
+    def from_aw(self, aw: np.ndarray | float) -> np.ndarray | float:
+        """The comfort objective from the weighted r.m.s. ``a_w``."""
+        if self.kind == "vdv":
+            return (3.0 * self.daily_duration) ** 0.25 * aw
+        if self.kind == "a8":
+            return aw * np.sqrt(self.daily_duration / (8 * 3600.0))
+        return aw
 
 
 #: The study's objective: head/road magnitude at 4 Hz.
@@ -102,6 +177,10 @@ def objective_values(params: Sequence[SystemParameters], objective: Objective) -
     if objective.kind == "at_frequency":
         fr = frequency_response(params, [objective.frequency_hz])
         return np.atleast_2d(fr.magnitude(objective.dof, objective.reference))[:, 0]
+    if objective.kind in COMFORT_KINDS:
+        f, c = objective.quadrature()
+        m = np.atleast_2d(frequency_response(params, f).magnitude(objective.dof))
+        return np.asarray(objective.from_aw(np.sqrt((m**2) @ c)))
     return np.array([band_peak(p, objective.dof, objective.reference, objective.band_hz,
                                points=max(int(objective.grid_points), 400)).magnitude
                      for p in params])

@@ -10,7 +10,7 @@ import numpy as np
 from .model import SystemParameters
 from .response import find_peaks, frequency_response
 
-__all__ = ["plot_transmissibility"]
+__all__ = ["plot_transmissibility", "plot_time_series"]
 
 
 def plot_transmissibility(curves: Mapping[str, SystemParameters], path: str | Path, *,
@@ -57,6 +57,29 @@ def plot_transmissibility(curves: Mapping[str, SystemParameters], path: str | Pa
     ax.grid(True, which="both", alpha=0.3)
     ax.legend(fontsize=8)
     ax.set_title(title or f"{dof} / road displacement transmissibility")
+    fig.tight_layout()
+    out = Path(path)
+    fig.savefig(out)
+    plt.close(fig)
+    return out
+
+
+def plot_time_series(t: np.ndarray, series: Mapping[str, np.ndarray], path: str | Path, *,
+                     ylabel: str = "", title: str = "") -> Path:
+    """Write a PNG of several time series against time (s)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(9, 4), dpi=120)
+    for label, y in series.items():
+        ax.plot(t, y, lw=0.8 if "r.m.s." not in label else 1.6, label=label)
+    ax.set_xlabel("time [s]")
+    ax.set_ylabel(ylabel)
+    ax.grid(True, alpha=0.3)
+    ax.legend(fontsize=8)
+    ax.set_title(title)
     fig.tight_layout()
     out = Path(path)
     fig.savefig(out)

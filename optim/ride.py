@@ -116,11 +116,26 @@ def ride_comfort(params: SystemParameters, road_class: str = "C", speed: float =
 
 @dataclass(frozen=True, slots=True)
 class RideSimulation:
-    """A simulated ride: the road, the response and the head metrics."""
+    """A simulated ride: the road, the response and the head metrics.
+
+    ``start`` is the first sample after the settling lead-in; the metrics
+    cover the samples from there on.
+    """
 
     road: RoadProfile
     response: TimeResponse
     metrics: ComfortMetrics
+    start: int
+
+    @property
+    def time(self):
+        """Time from the end of the lead-in, s."""
+        return self.road.time[self.start:] - self.road.time[self.start]
+
+    @property
+    def head_acceleration(self):
+        """Head acceleration after the lead-in, m/s^2."""
+        return self.response.head_acceleration()[self.start:]
 
 
 def simulate_ride(params: SystemParameters, road_class: str = "C", speed: float = 20.0, *,
@@ -148,5 +163,5 @@ def simulate_ride(params: SystemParameters, road_class: str = "C", speed: float 
     k0 = int(round(settle * sample_rate))
     acc = resp.head_acceleration()[k0:]
     metrics = comfort_metrics(acc, sample_rate, kind=kind, daily_duration=daily_duration)
-    return RideSimulation(road=road, response=resp, metrics=metrics)
+    return RideSimulation(road=road, response=resp, metrics=metrics, start=k0)
 

@@ -31,6 +31,7 @@ from .objectives import Objective
 from .plotting import plot_transmissibility
 from .problem import DesignProblem
 from .qp import optimise_surface
+from .ride import RideComfort, ride_comfort
 from .presets import PRESET_NAMES, get_preset
 from .response import Peak, band_peak, find_peaks, value_at
 from .rsm import ResponseSurface, SequentialRow, sequential_model_ss
@@ -142,6 +143,7 @@ class MethodRow:
     feasible: bool
     violated: list[str]
     status: str
+    comfort: RideComfort
 
 
 def _row(method: str, design: dict[str, float], preset: Preset, evaluations: int,
@@ -154,7 +156,8 @@ def _row(method: str, design: dict[str, float], preset: Preset, evaluations: int
                      band_peak=bp.magnitude, band_peak_hz=bp.frequency_hz,
                      evaluations=evaluations, wall_time=wall,
                      feasible=all(r.satisfied for r in rows),
-                     violated=[r.name for r in rows if not r.satisfied], status=status)
+                     violated=[r.name for r in rows if not r.satisfied], status=status,
+                     comfort=ride_comfort(p, "C", 20.0))
 
 
 def run_optimisation_study(preset: Preset, rsm: RsmStudy, tag: TaguchiOnModel, *,
@@ -193,7 +196,8 @@ def run_optimisation_study(preset: Preset, rsm: RsmStudy, tag: TaguchiOnModel, *
             ("GA 4 Hz, bounds only", Objective(), loose, "ga"),
             ("NLP 4 Hz, constrained", Objective(), full, "nlp"),
             ("GA 4 Hz, constrained", Objective(), full, "ga"),
-            ("NLP band peak, constr.", Objective(kind="band_peak"), full, "nlp")]
+            ("NLP band peak, constr.", Objective(kind="band_peak"), full, "nlp"),
+            ("NLP A(8) class C, constr.", Objective(kind="a8"), full, "nlp")]
     for label, obj, settings, method in runs:
         pb = DesignProblem(preset=preset, objective=obj, settings=settings)
         res = (solve_nlp(pb, starts=starts, seed=seed, progress=progress) if method == "nlp"
@@ -326,6 +330,14 @@ class StudyReport:
         for r in rows:
             if r.violated:
                 out.append(f"note: {r.method} violates {', '.join(r.violated)}")
+        out += ["", "== Ride comfort of each design: head, Wk, ISO 8608 class C road at 20 m/s, "
+                "8 h a day (frequency domain)",
+                f"{'method':<26} {'a_w m/s2':>9} {'VDV 8h':>8} {'A(8)':>7} {'h to EAV':>9} "
+                f"{'SEAT':>6}  comfort (ISO 2631-1 Annex C)"]
+        for r in rows:
+            c = r.comfort
+            out.append(f"{r.method:<26} {c.aw:9.4f} {c.vdv:8.3f} {c.a8:7.4f} "
+                       f"{c.hours_to_action:9.3g} {c.seat:6.3f}  {', '.join(c.comfort)}")
         four = next((r for r in rows if r.method == "NLP 4 Hz, constrained"), None)
         band = next((r for r in rows if r.method == "NLP band peak, constr."), None)
         if four and band:

@@ -98,6 +98,36 @@ def _optimise(args: argparse.Namespace) -> int:
     return 0 if res.success else 1
 
 
+def _simulate(args: argparse.Namespace) -> int:
+    from optim.comfort import running_rms, weight_signal
+    from optim.plotting import plot_time_series
+    from optim.ride import simulate_ride
+
+    preset = optim.get_preset(args.preset)
+    params = (optim.TAGUCHI_RUN1.replace(**dict(args.set)).parameters(preset) if args.set
+              else preset.parameters)
+    sim = simulate_ride(params, args.road_class, args.speed, duration=args.duration,
+                        sample_rate=args.sample_rate, method=args.method, seed=args.seed,
+                        daily_duration=args.hours * 3600)
+    m = sim.metrics
+    print(f"class {args.road_class} road at {args.speed:g} m/s, {args.duration:g} s, "
+          f"{args.method}, seed {args.seed}")
+    print(f"head a_w {m.aw:.4g} m/s^2 ({', '.join(m.comfort)}), VDV {m.vdv:.4g} m/s^1.75, "
+          f"MTVV {m.mtvv:.4g} m/s^2, crest factor {m.crest_factor:.3g}")
+    print(f"A(8) for {args.hours:g} h: {m.a8:.4g} m/s^2; EU action value after "
+          f"{m.hours_to_action:.3g} h, limit after {m.hours_to_limit:.3g} h")
+    if args.plot:
+        aw = weight_signal(sim.head_acceleration, args.sample_rate)
+        out = plot_time_series(sim.time, {"head acceleration": sim.head_acceleration,
+                                          "running r.m.s. (Wk, 1 s)":
+                                              running_rms(aw, args.sample_rate)},
+                               args.plot, ylabel="acceleration [m/s^2]",
+                               title=f"Head acceleration, class {args.road_class} road at "
+                                     f"{args.speed:g} m/s")
+        print(f"plot: {out}")
+    return 0
+
+
 def _serve(args: argparse.Namespace) -> int:
     import uvicorn
 
@@ -174,6 +204,20 @@ def build_parser() -> argparse.ArgumentParser:
     st = sub.add_parser("study", help="run the whole study on built-in defaults")
     st.add_argument("--output-dir", default="seatopt-study", help="where plots go")
     st.set_defaults(func=_study)
+    si = sub.add_parser("simulate", help="head acceleration on an ISO 8608 road, with metrics")
+    si.add_argument("--preset", default="study-calibrated", choices=optim.PRESET_NAMES)
+    si.add_argument("--set", type=_kv, action="append", metavar="NAME=VALUE",
+                    help="change a design variable of the study's run-1 design")
+    si.add_argument("--road-class", default="C", choices=("A", "B", "C", "D", "E", "F", "G",
+                                                          "H"))
+    si.add_argument("--speed", type=float, default=20.0, help="m/s")
+    si.add_argument("--duration", type=float, default=60.0, help="s")
+    si.add_argument("--sample-rate", type=float, default=400.0, help="Hz")
+    si.add_argument("--method", default="harmonics", choices=("harmonics", "filtered-noise"))
+    si.add_argument("--seed", type=int, default=0)
+    si.add_argument("--hours", type=float, default=8.0, help="daily exposure, h")
+    si.add_argument("--plot", default="head_acceleration.png", help="PNG path ('' for none)")
+    si.set_defaults(func=_simulate)
     sv = sub.add_parser("serve", help="run the HTTP service")
     sv.add_argument("--host", default="127.0.0.1")
     sv.add_argument("--port", type=int, default=8000)

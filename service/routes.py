@@ -10,7 +10,10 @@ from fastapi import APIRouter, Depends, Request
 import optim
 from optim import experiments as exp
 from optim.constraints import ConstraintSettings
+from optim.comfort import ComfortMetrics, comfort_metrics, seat_from_signals
 from optim.doe import DesignSpace, Factor, assign_levels
+from optim.ride import RideComfort, ride_comfort, simulate_ride
+from optim.timedomain import half_sine_bump, simulate
 from optim.objectives import Objective
 from optim.optimise import optimise as run_optimise
 from optim.optimise import result_dict
@@ -23,7 +26,8 @@ from .schemas import (
     AnovaRequest, AnovaResponse, AnovaRowOut, CanonicalOut, CoefficientOut, CurveOut,
     DoeRequest, DoeResponse, EvaluateRequest, EvaluateResponse, FactorIn, FitStatisticsOut,
     Health, LevelTableOut, MatricesOut, ModeOut, ModelEvaluationIn, PeakOut, Problem,
-    OptimiseRequest, OptimiseResponse, SequentialOut, TaguchiAnovaOut, TaguchiRequest,
+    ComfortOut, ComfortRequest, OptimiseRequest, OptimiseResponse, SequentialOut,
+    SimulateRequest, SimulateResponse, TaguchiAnovaOut, TaguchiRequest,
     TaguchiResponse,
 )
 
@@ -98,6 +102,9 @@ def evaluate(req: EvaluateRequest, cfg: Settings = Depends(settings)) -> Evaluat
         mats = MatricesOut(coordinates=list(mt.coordinates), M=mt.M.tolist(), C=mt.C.tolist(),
                            K=mt.K.tolist(), F=mt.F.tolist(), G=mt.G.tolist())
     fr = ev.response
+    comfort = None
+    if req.road is not None:
+        comfort = _ride(ride_comfort(params, req.road.road_class, req.road.speed))
     return EvaluateResponse(
         preset=None if req.parameters else req.preset,
         parameters=params.as_dict(),
@@ -106,6 +113,7 @@ def evaluate(req: EvaluateRequest, cfg: Settings = Depends(settings)) -> Evaluat
         floor=_curves(fr, "floor") if fr else None,
         peaks=[_peak(p) for p in ev.peaks] if ev.peaks is not None else None,
         band_peak=_peak(ev.band_peak), target=_peak(ev.target), modes=modes, matrices=mats,
+        comfort=comfort,
     )
 
 
@@ -282,12 +290,79 @@ def optimise(req: OptimiseRequest, cfg: Settings = Depends(settings)) -> Optimis
     c = req.constraints
     cs = (ConstraintSettings.model_validity_only() if c.mode == "model-validity" else
           ConstraintSettings(**c.model_dump(exclude={"mode"})))
+    o = req.objective
+    objective = Objective(kind=o.kind, frequency_hz=o.frequency_hz, band_hz=o.band_hz,
+                          dof=o.dof, reference=o.reference, grid_points=o.grid_points,
+                          road_class=o.road.road_class, speed=o.road.speed,
+                          weighting=o.weighting, daily_duration=o.daily_duration_h * 3600)
     problem = DesignProblem(
         preset=preset, free=tuple(req.free) if req.free else optim.DESIGN_VARIABLES,
-        bounds=req.bounds or {}, objective=Objective(**req.objective.model_dump()),
+        bounds=req.bounds or {}, objective=objective,
         fixed=optim.Design(**req.fixed.model_dump()) if req.fixed else optim.TAGUCHI_RUN1,
         settings=cs)
     res = run_optimise(problem, req.method, seed=req.seed, starts=req.starts,
                        pop_size=req.pop_size, generations=req.generations,
                        time_limit=req.time_limit_s)
     return OptimiseResponse(**result_dict(res))
+
+
+# -- comfort and simulation -----------------------------------------------------------
+
+def _hours(h: float) -> float | None:
+    return None if not np.isfinite(h) else float(h)
+
+
+def _ride(r: RideComfort) -> ComfortOut:
+    return ComfortOut(weighting=r.weighting, aw=r.aw, vdv=None, mtvv=None, crest_factor=None,
+                      a8=r.a8, vdv_daily=r.vdv, hours_to_action=_hours(r.hours_to_action),
+                      hours_to_limit=_hours(r.hours_to_limit), comfort=r.comfort,
+                      additional_methods=None, seat=r.seat)
+
+
+def _metrics(m: ComfortMetrics, seat: float | None = None) -> ComfortOut:
+    return ComfortOut(weighting=m.weighting, aw=m.aw, vdv=m.vdv, mtvv=m.mtvv,
+                      crest_factor=_opt(m.crest_factor), a8=m.a8, vdv_daily=m.vdv_daily,
+                      hours_to_action=_hours(m.hours_to_action),
+                      hours_to_limit=_hours(m.hours_to_limit), comfort=m.comfort,
+                      additional_methods=m.additional_methods, seat=seat)
+
+
+@router.post("/v1/comfort", response_model=ComfortOut, responses=_ERRORS, tags=["comfort"])
+def comfort(req: ComfortRequest) -> ComfortOut:
+    """ISO 2631-1 evaluation of an uploaded acceleration signal (and SEAT with a base)."""
+    a = np.asarray(req.signal, dtype=float)
+    m = comfort_metrics(a, req.sample_rate, kind=req.weighting, weighted=req.weighted,
+                        daily_duration=req.daily_duration_h * 3600)
+    seat = None
+    if req.base_signal is not None:
+        seat = seat_from_signals(a, np.asarray(req.base_signal, float), req.sample_rate,
+                                 req.weighting)
+    return _metrics(m, seat)
+
+
+@router.post("/v1/simulate", response_model=SimulateResponse, responses=_ERRORS,
+             tags=["comfort"])
+def simulate_route(req: SimulateRequest) -> SimulateResponse:
+    """Head acceleration on a generated ISO 8608 road or over a half-sine bump."""
+    params = optim.resolve_parameters(
+        req.preset, design=optim.Design(**req.design.model_dump()) if req.design else None)
+    T = req.daily_duration_h * 3600
+    dt = 1.0 / req.sample_rate
+    psd = None
+    if req.input == "road":
+        sim = simulate_ride(params, req.road.road_class, req.road.speed, duration=req.duration,
+                            sample_rate=req.sample_rate, method=req.method, seed=req.seed,
+                            kind=req.weighting, daily_duration=T)
+        t, z, acc = sim.time, sim.road.height[sim.start:], sim.head_acceleration
+        metrics = sim.metrics
+        psd = _ride(ride_comfort(params, req.road.road_class, req.road.speed,
+                                 kind=req.weighting, daily_duration=T))
+    else:
+        t, z = half_sine_bump(req.bump_height, req.bump_length, req.road.speed, req.duration,
+                              dt)
+        acc = simulate(params, z, dt).head_acceleration()
+        metrics = comfort_metrics(acc, req.sample_rate, kind=req.weighting, daily_duration=T)
+    step = req.decimate
+    return SimulateResponse(time=t[::step].tolist(), road=z[::step].tolist(),
+                            head_acceleration=acc[::step].tolist(),
+                            metrics=_metrics(metrics), psd_metrics=psd)

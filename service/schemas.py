@@ -104,6 +104,8 @@ class EvaluateRequest(BaseModel):
         "road", description="Peaks of Z_dof/Z0 (road) or Z_dof/Z6 (vehicle floor).")
     target_hz: float = Field(4.0, gt=0, description="Frequency of the reported target "
                              "value, Hz (the study's 4 Hz).")
+    road: RoadIn | None = Field(None, description="If given, ISO 2631-1 comfort of the "
+                                "head on this road (frequency domain).")
 
 
 class PeakOut(BaseModel):
@@ -157,6 +159,7 @@ class EvaluateResponse(BaseModel):
     target: PeakOut | None = Field(description="Value at target_hz.")
     modes: list[ModeOut] | None = Field(description="Oscillatory modes.")
     matrices: MatricesOut | None = Field(description="System matrices.")
+    comfort: ComfortOut | None = Field(None, description="Comfort on the requested road.")
 
 
 class Health(BaseModel):
@@ -426,13 +429,19 @@ class ObjectiveIn(BaseModel):
     """Objective of the optimisation."""
 
     model_config = _STRICT
-    kind: Literal["at_frequency", "band_peak"] = Field(
-        "at_frequency", description="|Z_dof/Z_ref| at frequency_hz, or its peak over band_hz.")
+    kind: Literal["at_frequency", "band_peak", "weighted_rms", "vdv", "a8"] = Field(
+        "at_frequency", description="|Z_dof/Z_ref| at frequency_hz; its peak over band_hz; "
+        "or, on `road`, the ISO 2631-1 weighted r.m.s. acceleration (m/s^2), its VDV "
+        "(m/s^1.75) or A(8) (m/s^2) over daily_duration_h.")
     frequency_hz: float = Field(4.0, gt=0, description="Target frequency, Hz.")
     band_hz: tuple[float, float] = Field((0.5, 20.0), description="Band (low, high), Hz.")
     dof: DofName = Field("head", description="Degree of freedom.")
     reference: Literal["road", "floor"] = Field("road", description="Reference motion.")
     grid_points: int = Field(200, ge=10, le=2000, description="Grid of the band-peak epigraph.")
+    road: RoadIn = Field(default_factory=lambda: RoadIn(), description="Road of the comfort "
+                         "objectives.")
+    weighting: WeightingName = Field("Wk", description="Weighting of the comfort objectives.")
+    daily_duration_h: float = Field(8.0, gt=0, le=24, description="Daily exposure, h.")
 
 
 class ConstraintsIn(BaseModel):
@@ -510,3 +519,89 @@ class OptimiseResponse(BaseModel):
     evaluations: int = Field(description="Model evaluations.")
     wall_time: float = Field(description="Wall time, s.")
     stats: dict = Field(description="Method-specific diagnostics.")
+
+
+# -- comfort and simulation ----------------------------------------------------------
+
+RoadClass = Literal["A", "B", "C", "D", "E", "F", "G", "H"]
+WeightingName = Literal["Wk", "Wd", "Wb"]
+
+
+class RoadIn(BaseModel):
+    """An ISO 8608 road at a speed."""
+
+    model_config = _STRICT
+    road_class: RoadClass = Field("C", description="ISO 8608 class A (best) to H.")
+    speed: float = Field(20.0, gt=0, le=100, description="Vehicle speed, m/s.")
+
+
+class ComfortOut(BaseModel):
+    """ISO 2631-1 quantities of the head acceleration."""
+
+    weighting: str = Field(description="Frequency weighting.")
+    aw: float = Field(description="Weighted r.m.s. acceleration, m/s^2.")
+    vdv: float | None = Field(description="Vibration dose value over the record, m/s^1.75.")
+    mtvv: float | None = Field(description="Maximum transient vibration value, m/s^2.")
+    crest_factor: float | None = Field(description="Crest factor.")
+    a8: float = Field(description="Daily exposure A(8), m/s^2.")
+    vdv_daily: float | None = Field(description="VDV over the daily duration, m/s^1.75.")
+    hours_to_action: float | None = Field(description="Hours to the EU action value (A(8) "
+                                          "0.5 m/s^2); null if never.")
+    hours_to_limit: float | None = Field(description="Hours to the EU limit value (A(8) "
+                                         "1.15 m/s^2); null if never.")
+    comfort: list[str] = Field(description="ISO 2631-1 Annex C reactions (bands overlap).")
+    additional_methods: bool | None = Field(description="Crest factor or ratios call for "
+                                            "the additional methods.")
+    seat: float | None = Field(description="SEAT, seat (m1) over floor (m6).")
+
+
+class ComfortRequest(BaseModel):
+    """Evaluate an uploaded acceleration signal."""
+
+    model_config = _STRICT
+    signal: list[float] = Field(min_length=2, max_length=2_000_000,
+                                description="Acceleration samples, m/s^2.")
+    sample_rate: float = Field(gt=0, description="Sample rate, Hz (at least 200).")
+    weighting: WeightingName = Field("Wk", description="ISO 2631-1 weighting.")
+    weighted: bool = Field(False, description="The signal is already weighted.")
+    daily_duration_h: float = Field(8.0, gt=0, le=24, description="Daily exposure, h.")
+    base_signal: list[float] | None = Field(
+        None, max_length=2_000_000, description="Seat-base acceleration for SEAT, m/s^2.")
+
+
+class SimulateRequest(BaseModel):
+    """Simulate the head acceleration on a road or over a bump."""
+
+    model_config = _STRICT
+    preset: Literal["literature", "study-calibrated"] = Field(
+        "study-calibrated", description="Preset.")
+    design: DesignIn | None = Field(None, description="Design (default the preset's).")
+    input: Literal["road", "bump"] = Field("road", description="Random road or half-sine "
+                                          "bump.")
+    road: RoadIn = Field(default_factory=RoadIn, description="Road class and speed.")
+    bump_height: float = Field(0.05, gt=0, le=0.5, description="Bump height, m.")
+    bump_length: float = Field(0.5, gt=0, le=20, description="Bump length, m.")
+    duration: float = Field(30.0, gt=0, le=600, description="Simulated time, s.")
+    sample_rate: float = Field(400.0, ge=200, le=5000, description="Sample rate, Hz.")
+    method: Literal["harmonics", "filtered-noise"] = Field(
+        "harmonics", description="Road generator.")
+    seed: int = Field(0, ge=0, description="Road seed.")
+    weighting: WeightingName = Field("Wk", description="Weighting of the metrics.")
+    daily_duration_h: float = Field(8.0, gt=0, le=24, description="Daily exposure, h.")
+    decimate: int = Field(10, ge=1, le=1000, description="Return every n-th sample.")
+
+
+class SimulateResponse(BaseModel):
+    """Head acceleration series and its metrics."""
+
+    time: list[float] = Field(description="Time, s (decimated).")
+    road: list[float] = Field(description="Road displacement, m (decimated).")
+    head_acceleration: list[float] = Field(description="Head acceleration, m/s^2 "
+                                           "(decimated).")
+    metrics: ComfortOut = Field(description="ISO 2631-1 metrics of the full-rate signal.")
+    psd_metrics: ComfortOut | None = Field(description="Frequency-domain estimate on the "
+                                           "same road (road input only).")
+
+
+for _model in (EvaluateRequest, EvaluateResponse, ObjectiveIn, OptimiseRequest):
+    _model.model_rebuild()

@@ -40,3 +40,11 @@ def test_optimise_writes_json(tmp_path, capsys):
 def test_optimise_infeasible_exit_code(capsys):
     assert main(["optimise", "--bound", "spring_stiffness", "9e4", "3e4"]) == 1
     assert "bound:spring_stiffness" in capsys.readouterr().out
+
+
+def test_simulate_prints_metrics_and_writes_plot(tmp_path, capsys):
+    png = tmp_path / "h.png"
+    assert main(["simulate", "--duration", "10", "--plot", str(png)]) == 0
+    out = capsys.readouterr().out
+    assert "head a_w" in out and "A(8)" in out
+    assert png.read_bytes()[:4] == b"\x89PNG"
