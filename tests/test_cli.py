@@ -23,7 +23,9 @@ def test_study_runs_on_defaults(tmp_path, capsys):
     assert main(["study", "--output-dir", str(tmp_path)]) == 0
     out = capsys.readouterr().out
     assert "study-calibrated" in out and "+21.92 dB" in out
+    assert "== Methods" in out and "== Ride comfort" in out and "NLP A(8)" in out
     assert (tmp_path / "study_baseline.png").exists()
+    assert (tmp_path / "study_methods.png").exists()
 
 
 def test_optimise_writes_json(tmp_path, capsys):
