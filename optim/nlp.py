@@ -23,6 +23,7 @@ serves every start and every request of that shape.
 from __future__ import annotations
 
 import math
+import threading
 import time
 from dataclasses import dataclass
 from typing import Any
@@ -402,12 +403,33 @@ class DesignNLP:
         return [float(v) for v in lam[3:3 + self._n_shared]]
 
 
+_CACHE: dict[Any, tuple[DesignNLP, threading.Lock]] = {}
+_CACHE_LOCK = threading.Lock()
+_CACHE_SIZE = 16
+
+
 def solve_nlp(problem: DesignProblem, *, starts: int = 8, seed: int = 0,
               time_limit: float | None = None, ipopt_options: dict[str, Any] | None = None,
               progress: Any = None) -> SolveResult:
-    """Build the NLP of ``problem`` and solve it with seeded multistart."""
+    """Solve the NLP of ``problem`` with seeded multistart.
+
+    Solvers are cached per problem shape (preset, objective, constraint
+    settings, free variables, IPOPT options): bounds and fixed values are NLP
+    parameters, so a cached solver serves any of them. A lock serialises
+    concurrent solves of one cached solver.
+    """
     opts = dict(ipopt_options or {})
     if time_limit is not None:
-        opts.setdefault("max_wall_time", float(time_limit))
-    return DesignNLP(problem, opts).solve(starts=starts, seed=seed, time_limit=time_limit,
-                                          progress=progress)
+        opts["max_wall_time"] = float(time_limit)
+    key = (problem.preset, problem.objective, problem.settings, problem.free,
+           tuple(sorted(opts.items())))
+    with _CACHE_LOCK:
+        entry = _CACHE.get(key)
+        if entry is None:
+            if len(_CACHE) >= _CACHE_SIZE:
+                _CACHE.pop(next(iter(_CACHE)))
+            entry = _CACHE[key] = (DesignNLP(problem, opts), threading.Lock())
+    nlp, lock = entry
+    with lock:
+        nlp.problem = problem
+        return nlp.solve(starts=starts, seed=seed, time_limit=time_limit, progress=progress)

@@ -133,7 +133,7 @@ def road_profile(road_class: str = "C", *, speed: float = 20.0, duration: float 
                  method: Literal["harmonics", "filtered-noise"] = "harmonics",
                  band: tuple[float, float] = DEFAULT_BAND, n00: float | None = None,
                  seed: int | np.random.Generator | None = 0,
-                 max_samples: int = 20_000_000) -> RoadProfile:
+                 length: float | None = None, max_samples: int = 20_000_000) -> RoadProfile:
     """A seeded ISO 8608 road profile traversed at constant speed.
 
     Parameters
@@ -141,7 +141,7 @@ def road_profile(road_class: str = "C", *, speed: float = 20.0, duration: float 
     road_class : {"A", ..., "H"}
     speed : float, m/s
     duration : float, s
-        Profile length is ``speed * duration``.
+        Profile length is ``speed * duration`` unless ``length`` is given.
     sample_rate : float, Hz
         Time samples per second; the spatial step is ``speed / sample_rate``
         and must resolve the band's upper wavenumber (two samples per
@@ -152,6 +152,8 @@ def road_profile(road_class: str = "C", *, speed: float = 20.0, duration: float 
     n00 : float, cycles/m, optional
         Corner of the shaping filter (default ``band[0] / 10``).
     seed : int or Generator
+    length : float, m, optional
+        Profile length; overrides ``duration`` (``duration = length / speed``).
     max_samples : int
         Guard against runaway requests.
 
@@ -161,7 +163,8 @@ def road_profile(road_class: str = "C", *, speed: float = 20.0, duration: float 
     """
     gd0 = class_gd0(road_class)
     v = check_positive("speed", speed)
-    T = check_positive("duration", duration)
+    T = (check_positive("length", length) / v if length is not None
+         else check_positive("duration", duration))
     fs = check_positive("sample_rate", sample_rate)
     n1, n2 = _band(band)
     N = int(round(T * fs)) + 1

@@ -46,6 +46,11 @@ def test_profile_rms_matches_closed_form(profile):
     assert band.std() == pytest.approx(0.0152, rel=0.05)
 
 
+def test_length_sets_the_profile_length():
+    r = road_profile("B", speed=10.0, length=500.0, sample_rate=100.0)
+    assert r.distance[-1] == pytest.approx(500.0) and r.time[-1] == pytest.approx(50.0)
+
+
 def test_profiles_are_seeded():
     a = road_profile("D", duration=5.0, seed=9).height
     np.testing.assert_array_equal(a, road_profile("D", duration=5.0, seed=9).height)
