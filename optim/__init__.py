@@ -32,6 +32,17 @@ from .response import (
     value_at,
 )
 from .timedomain import TimeResponse, half_sine_bump, simulate, sine_input
+from .comfort import ComfortMetrics, comfort_metrics, weight_signal, weighting
+from .constraints import DEFAULT_BOUNDS, ConstraintRow, ConstraintSettings
+from .doe import DesignSpace, Factor, central_composite, orthogonal_array
+from .objectives import Objective
+from .optimise import METHODS, optimise
+from .problem import DesignProblem
+from .result import SolveResult
+from .ride import RideComfort, ride_comfort, simulate_ride
+from .road import ROAD_CLASSES, road_profile
+from .rsm import ResponseSurface
+from .taguchi import analyse as taguchi_analysis
 
 __version__ = "0.1.0"
 
@@ -46,4 +57,9 @@ __all__ = [
     "frequency_response_direct", "get_preset", "half_sine_bump", "identify", "modes",
     "resolve_parameters", "simulate", "sine_input", "state_space", "transmissibility",
     "value_at", "__version__",
+    "ComfortMetrics", "comfort_metrics", "weight_signal", "weighting", "DEFAULT_BOUNDS",
+    "ConstraintRow", "ConstraintSettings", "DesignSpace", "Factor", "central_composite",
+    "orthogonal_array", "Objective", "METHODS", "optimise", "DesignProblem", "SolveResult",
+    "RideComfort", "ride_comfort", "simulate_ride", "ROAD_CLASSES", "road_profile",
+    "ResponseSurface", "taguchi_analysis",
 ]

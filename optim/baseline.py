@@ -46,7 +46,7 @@ def solve_differential_evolution(problem: DesignProblem, *, seed: int = 0,
                 f, G = problem.evaluate(u[None, :])
                 cache[key] = (float(f[0]), G[0])
             else:
-                _, G = _constraints_only(problem, u)
+                G = problem.constraint_values(x)
                 try:
                     p = Design(**x).parameters(problem.preset)
                     m = frequency_response(p, grid).magnitude(obj.dof, obj.reference)
@@ -68,12 +68,3 @@ def solve_differential_evolution(problem: DesignProblem, *, seed: int = 0,
         objective_name=obj.describe(), constraints=rows, message=str(res.message),
         iterations=int(res.nit), evaluations=count[0], wall_time=time.perf_counter() - t0)
 
-
-def _constraints_only(problem: DesignProblem, u: np.ndarray) -> tuple[None, np.ndarray]:
-    from .constraints import normalised_constraints
-
-    x = problem.values(u)
-    a = problem._alpha(x)
-    with np.errstate(invalid="ignore", divide="ignore"):
-        g = np.array(normalised_constraints(x, a, problem.preset, problem.settings), float)
-    return None, np.where(np.isfinite(g), g, 1e3)

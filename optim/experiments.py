@@ -29,14 +29,10 @@ from .rsm import ResponseSurface
 from .taguchi import TaguchiResult, analyse
 
 __all__ = [
-    "ResponseSpec", "BuiltDesign", "build_design", "designs_from_runs",
+    "BuiltDesign", "build_design", "designs_from_runs",
     "evaluate_runs", "rsm_on_model", "TaguchiOnModel", "taguchi_on_model",
 ]
 
-
-
-#: The response of a run: any optimisation objective.
-ResponseSpec = Objective
 
 
 def designs_from_runs(names: Sequence[str], Z: np.ndarray, base: Design = TAGUCHI_RUN1
@@ -66,7 +62,7 @@ def designs_from_runs(names: Sequence[str], Z: np.ndarray, base: Design = TAGUCH
 
 
 def evaluate_runs(names: Sequence[str], Z: np.ndarray, preset: Preset,
-                  spec: ResponseSpec = STUDY_OBJECTIVE, base: Design = TAGUCHI_RUN1
+                  spec: Objective = STUDY_OBJECTIVE, base: Design = TAGUCHI_RUN1
                   ) -> tuple[np.ndarray, list[str | None]]:
     """Evaluate every run of a design on the model.
 
@@ -77,7 +73,7 @@ def evaluate_runs(names: Sequence[str], Z: np.ndarray, preset: Preset,
     Z : ndarray, shape (runs, len(names))
         Actual values (SI; theta in degrees).
     preset : Preset
-    spec : ResponseSpec
+    spec : Objective
     base : Design
         Values of the variables not varied.
 
@@ -168,7 +164,7 @@ def build_design(space: DesignSpace, kind: DesignKind = "ccd", *,
     return BuiltDesign(space=space, coded=X, actual=space.decode(X), alpha=a)
 
 
-def _responses(names: Sequence[str], Z: np.ndarray, preset: Preset, spec: ResponseSpec,
+def _responses(names: Sequence[str], Z: np.ndarray, preset: Preset, spec: Objective,
                base: Design) -> np.ndarray:
     y, reasons = evaluate_runs(names, Z, preset, spec, base)
     bad = [(i, r) for i, r in enumerate(reasons) if r is not None]
@@ -180,7 +176,7 @@ def _responses(names: Sequence[str], Z: np.ndarray, preset: Preset, spec: Respon
     return y
 
 
-def rsm_on_model(built: BuiltDesign, preset: Preset, spec: ResponseSpec = STUDY_OBJECTIVE,
+def rsm_on_model(built: BuiltDesign, preset: Preset, spec: Objective = STUDY_OBJECTIVE,
                  base: Design = TAGUCHI_RUN1, order: str = "quadratic",
                  names: Sequence[str] | None = None) -> tuple[np.ndarray, ResponseSurface]:
     """Evaluate a built design on the model and fit a response surface.
@@ -213,7 +209,7 @@ class TaguchiOnModel:
 
 
 def taguchi_on_model(array: str, levels: Mapping[str, Sequence[float]], preset: Preset, *,
-                     columns: Sequence[int] | None = None, spec: ResponseSpec = STUDY_OBJECTIVE,
+                     columns: Sequence[int] | None = None, spec: Objective = STUDY_OBJECTIVE,
                      base: Design = TAGUCHI_RUN1, kind: str = "smaller",
                      pool: Sequence[str] | str | None = "auto",
                      labels: Mapping[str, str] | None = None) -> TaguchiOnModel:
@@ -227,7 +223,7 @@ def taguchi_on_model(array: str, levels: Mapping[str, Sequence[float]], preset: 
     levels : mapping design variable -> level values
     preset : Preset
     columns : sequence of int, optional
-    spec : ResponseSpec
+    spec : Objective
     base : Design
         Values of variables not in ``levels``.
     kind : S/N kind

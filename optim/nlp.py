@@ -33,7 +33,8 @@ import numpy as np
 from ._math import casadi_namespace
 from ._tree import Cx, ratios
 from .constraints import normalised_constraints
-from .design import DESIGN_VARIABLES
+from .cushion import cell_modulus_ratio
+from .design import DESIGN_VARIABLES, Design
 from .doe import latin_hypercube
 from .errors import InvalidInputError, SolverError
 from .isolator import STANDARD_GRAVITY, qzs_angle, rhombus_force, rhombus_stiffness
@@ -189,8 +190,6 @@ class DesignNLP:
         """7-DOF parameters with k1, c1, k2c, c2c as expressions of the design."""
         pre = self.problem.preset
         iso, cush = pre.isolator, pre.cushion
-        from .cushion import cell_modulus_ratio
-
         a0 = xd["theta_deg"] * (math.pi / 360.0)
         k1 = iso.count * rhombus_stiffness(alpha, a0, xd["spring_stiffness"], xp) / 2.0
         c1 = iso.count * iso.horizontal_damping * xp.tan(alpha) ** 2 / 2.0
@@ -302,9 +301,7 @@ class DesignNLP:
                       violation=violation, iterations=iters, evaluations=evals,
                       message=message, lam_g=lam, wall_time=time.perf_counter() - t_start)
 
-    def _params_of(self, xs: np.ndarray):
-        from .design import Design
-
+    def _params_of(self, xs: np.ndarray) -> SystemParameters | None:
         try:
             return Design(**self.problem.values(np.clip(xs[:len(self.problem.free)], 0, 1))
                           ).parameters(self.problem.preset)

@@ -80,11 +80,9 @@ def make_preset(name: str, *, base: dict[str, float], design: Design = TAGUCHI_R
         Load on the isolators (default 120 kg, the study's).
     provenance : str
     """
-    cushion = cushion or dataclasses.replace(
-        HoneycombCushion(beam_length=design.beam_length,
-                         vertical_length=design.vertical_length,
-                         horizontal_length=design.horizontal_length,
-                         wall_thickness=design.wall_thickness))
+    cushion = cushion or HoneycombCushion(
+        beam_length=design.beam_length, vertical_length=design.vertical_length,
+        horizontal_length=design.horizontal_length, wall_thickness=design.wall_thickness)
     isolator = isolator or DoubleDiamondIsolator(
         bar_length=design.bar_length, spring_stiffness=design.spring_stiffness,
         theta_deg=design.theta_deg)

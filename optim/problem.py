@@ -8,6 +8,7 @@ bounds, the others fixed; objective and constraints from
 
 from __future__ import annotations
 
+import time
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 
@@ -21,6 +22,7 @@ from .design import DESIGN_VARIABLES, TAGUCHI_RUN1, Design, Preset
 from .errors import InvalidInputError
 from .isolator import STANDARD_GRAVITY
 from .objectives import STUDY_OBJECTIVE, Objective, objective_values
+from .result import SolveResult
 
 __all__ = ["DesignProblem", "PENALTY_OBJECTIVE"]
 
@@ -79,12 +81,8 @@ class DesignProblem:
         """Free variables whose low bound exceeds the high one."""
         return [n for n, (lo, hi) in self.bounds.items() if lo > hi]
 
-    def contradiction_result(self, method: str, t0: float):
+    def contradiction_result(self, method: str, t0: float) -> SolveResult | None:
         """The ``infeasible`` result for contradictory bounds, or None."""
-        import time
-
-        from .result import SolveResult
-
         bad = self.contradictory
         if not bad:
             return None
@@ -141,11 +139,7 @@ class DesignProblem:
         G, params, idx = [], [], []
         for i, u in enumerate(U):
             x = self.values(u)
-            a = self._alpha(x)
-            with np.errstate(invalid="ignore", divide="ignore"):
-                g = np.array(normalised_constraints(x, a, self.preset, self.settings),
-                             dtype=float)
-            G.append(np.where(np.isfinite(g), g, 1e3))
+            G.append(self.constraint_values(x))
             try:
                 params.append(Design(**x).parameters(self.preset))
                 idx.append(i)
@@ -155,6 +149,14 @@ class DesignProblem:
         if params:
             f[idx] = objective_values(params, self.objective)
         return f, np.array(G)
+
+    def constraint_values(self, x: Mapping[str, float]) -> np.ndarray:
+        """Normalised constraints (``g <= 0``) of a design; 1e3 where a
+        quantity is undefined (an isolator that snaps through)."""
+        a = self._alpha(x)
+        with np.errstate(invalid="ignore", divide="ignore"):
+            g = np.array(normalised_constraints(x, a, self.preset, self.settings), dtype=float)
+        return np.where(np.isfinite(g), g, 1e3)
 
     def table(self, x: Mapping[str, float], multipliers: Sequence[float] | None = None
               ) -> list[ConstraintRow]:

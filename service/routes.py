@@ -127,7 +127,7 @@ def _space(factors: list[FactorIn]) -> DesignSpace:
 def _model(ev: ModelEvaluationIn | None):
     ev = ev or ModelEvaluationIn()
     r = ev.response
-    spec = exp.ResponseSpec(kind=r.kind, frequency_hz=r.frequency_hz, band_hz=r.band_hz,
+    spec = Objective(kind=r.kind, frequency_hz=r.frequency_hz, band_hz=r.band_hz,
                             dof=r.dof, reference=r.reference)
     base = optim.Design(**ev.base_design.model_dump()) if ev.base_design else optim.TAGUCHI_RUN1
     return optim.get_preset(ev.preset), spec, base
