@@ -71,7 +71,8 @@ def _optimise(args: argparse.Namespace) -> int:
     problem = DesignProblem(
         preset=preset, free=free, bounds=bounds or {},
         objective=Objective(kind=args.objective, frequency_hz=args.frequency,
-                            band_hz=(args.band[0], args.band[1])),
+                            band_hz=(args.band[0], args.band[1]), road_class=args.road_class,
+                            speed=args.speed, daily_duration=args.hours * 3600),
         settings=ConstraintSettings.model_validity_only() if args.bounds_only
         else ConstraintSettings())
     total = args.starts if args.method == "nlp" else args.generations \
@@ -181,8 +182,13 @@ def build_parser() -> argparse.ArgumentParser:
     op = sub.add_parser("optimise", help="optimise the design (nlp, ga, rsm-qp, taguchi)")
     op.add_argument("--method", default="nlp", choices=("nlp", "ga", "rsm-qp", "taguchi"))
     op.add_argument("--preset", default="study-calibrated", choices=optim.PRESET_NAMES)
-    op.add_argument("--objective", default="at_frequency", choices=("at_frequency",
-                                                                    "band_peak"))
+    op.add_argument("--objective", default="at_frequency",
+                    choices=("at_frequency", "band_peak", "weighted_rms", "vdv", "a8"))
+    op.add_argument("--road-class", default="C", choices=("A", "B", "C", "D", "E", "F", "G",
+                                                          "H"), help="road of the comfort "
+                    "objectives")
+    op.add_argument("--speed", type=float, default=20.0, help="m/s, comfort objectives")
+    op.add_argument("--hours", type=float, default=8.0, help="daily exposure, h")
     op.add_argument("--frequency", type=float, default=4.0, help="target frequency, Hz")
     op.add_argument("--band", type=float, nargs=2, default=(0.5, 20.0), metavar=("LOW", "HIGH"),
                     help="band of the peak objective, Hz")

@@ -39,6 +39,11 @@ def test_optimise_writes_json(tmp_path, capsys):
     assert "optimal" in capsys.readouterr().out
 
 
+def test_optimise_comfort_objective(capsys):
+    assert main(["optimise", "--objective", "a8", "--road-class", "D", "--starts", "2"]) == 0
+    assert "A(8) for 8 h" in capsys.readouterr().out
+
+
 def test_optimise_infeasible_exit_code(capsys):
     assert main(["optimise", "--bound", "spring_stiffness", "9e4", "3e4"]) == 1
     assert "bound:spring_stiffness" in capsys.readouterr().out
