@@ -67,6 +67,10 @@ WEIGHTINGS: tuple[str, ...] = tuple(_PARAMS)
 #: specified up to 80 Hz, so the Nyquist frequency must exceed it with margin.
 MIN_SAMPLE_RATE = 200.0
 
+#: Largest acceleration sample accepted, m/s^2 (about 100,000 g; larger
+#: values are a units mistake, and their fourth powers would overflow).
+MAX_ACCELERATION = 1e6
+
 #: EU Directive 2002/44/EC whole-body exposure action values: A(8) m/s^2, VDV m/s^1.75.
 EU_ACTION = {"a8": 0.5, "vdv": 9.1}
 #: EU Directive 2002/44/EC whole-body exposure limit values.
@@ -123,6 +127,11 @@ def _signal(a: np.ndarray, fs: float, name: str = "signal") -> tuple[np.ndarray,
     if not np.all(np.isfinite(a)):
         raise InvalidInputError(f"{name}: expected finite samples, got NaN or inf",
                                 field=name)
+    peak = float(np.max(np.abs(a)))
+    if peak > MAX_ACCELERATION:
+        raise InvalidInputError(
+            f"{name}: expected accelerations within +-{MAX_ACCELERATION:g} m/s^2, got a "
+            f"sample of {peak:g}", field=name)
     fs = check_positive("sample_rate", fs)
     return a, fs
 

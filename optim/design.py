@@ -73,13 +73,18 @@ class Design:
     theta_deg: float
 
     def __post_init__(self) -> None:
+        # Lengths up to 1 m and springs up to 1e9 N/m: far beyond any seat,
+        # and small enough that the component formulas cannot overflow.
         for name in DESIGN_VARIABLES:
+            v = getattr(self, name)
             if name == "horizontal_length":
-                check_range(name, getattr(self, name), 0.0, float("inf"))
+                check_range(name, v, 0.0, 1.0)
             elif name == "theta_deg":
-                check_range(name, self.theta_deg, 0.0, 180.0, open_low=True, open_high=True)
+                check_range(name, v, 0.0, 180.0, open_low=True, open_high=True)
+            elif name == "spring_stiffness":
+                check_range(name, check_positive(name, v), 1e-6, 1e9)
             else:
-                check_positive(name, getattr(self, name))
+                check_range(name, check_positive(name, v), 1e-6, 1.0)
 
     def as_dict(self) -> dict[str, float]:
         """The seven variables as a dict."""

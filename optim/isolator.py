@@ -238,7 +238,9 @@ class DoubleDiamondIsolator:
         a_qzs = self._alpha_qzs()
         f_max = self._force(a_qzs)
         x_qzs = h0 - 2 * ld * math.sin(a_qzs)
-        margin = 1.0 - load / f_max
+        if not f_max > 0.0:  # degenerate geometry (e.g. underflow): carries nothing
+            f_max = 0.0
+        margin = 1.0 - load / f_max if f_max > 0 else -math.inf
         if load >= f_max:
             nan = float("nan")
             return IsolatorEquilibrium(

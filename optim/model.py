@@ -27,7 +27,7 @@ from typing import Literal
 
 import numpy as np
 
-from ._validate import check_nonnegative, check_positive
+from ._validate import check_nonnegative, check_positive, check_range
 from .errors import InvalidInputError
 
 __all__ = [
@@ -105,8 +105,9 @@ class SystemParameters:
     ------
     InvalidInputError
         Naming the field, the bound and the value, if a mass or stiffness is
-        not > 0, a damping is < 0, a value is NaN/inf, or ``coupling`` is
-        unknown.
+        not > 0, a damping is < 0, a value is NaN/inf or outside its wide
+        physical range (masses 1e-6..1e6 kg, stiffnesses 1e-6..1e12 N/m,
+        dampings up to 1e10 N s/m), or ``coupling`` is unknown.
     """
 
     m1: float
@@ -135,10 +136,15 @@ class SystemParameters:
     coupling: Coupling = "series"
 
     def __post_init__(self) -> None:
-        for name in _MASSES + _STIFFNESSES:
-            object.__setattr__(self, name, check_positive(name, getattr(self, name)))
+        # Positive, and inside wide physical ranges so that no value can
+        # overflow the response (1e-6 .. 1e6 kg, 1e-6 .. 1e12 N/m, <= 1e10 N s/m).
+        for names, hi in ((_MASSES, 1e6), (_STIFFNESSES, 1e12)):
+            for name in names:
+                v = check_positive(name, getattr(self, name))
+                object.__setattr__(self, name, check_range(name, v, 1e-6, hi))
         for name in _DAMPINGS:
-            object.__setattr__(self, name, check_nonnegative(name, getattr(self, name)))
+            v = check_nonnegative(name, getattr(self, name))
+            object.__setattr__(self, name, check_range(name, v, 0.0, 1e10))
         if self.coupling not in ("series", "parallel"):
             raise InvalidInputError(
                 f"coupling: expected 'series' or 'parallel', got {self.coupling!r}",

@@ -51,6 +51,9 @@ ROAD_CLASSES: tuple[str, ...] = ("A", "B", "C", "D", "E", "F", "G", "H")
 #: Reference wavenumber, cycles/m.
 N0 = 0.1
 
+#: Slowest speed accepted, m/s (below it the temporal PSD is meaningless).
+MIN_SPEED = 0.1
+
 #: Default band of the profile, cycles/m (ISO 8608's 0.011-2.83).
 DEFAULT_BAND = (0.011, 2.83)
 
@@ -83,9 +86,17 @@ def spatial_psd(n: np.ndarray, road_class: str = "C") -> np.ndarray:
     return class_gd0(road_class) * (n / N0) ** -2.0
 
 
+def _speed(speed: float) -> float:
+    v = check_positive("speed", speed)
+    if v < MIN_SPEED:
+        raise InvalidInputError(f"speed: expected at least {MIN_SPEED} m/s, got {v}",
+                                field="speed")
+    return v
+
+
 def temporal_psd(f: np.ndarray, speed: float, road_class: str = "C") -> np.ndarray:
     """One-sided temporal displacement PSD ``Gq(f)``, m^2/Hz, at a speed (m/s)."""
-    v = check_positive("speed", speed)
+    v = _speed(speed)
     f = np.asarray(f, dtype=float)
     return class_gd0(road_class) * N0**2 * v / f**2
 
@@ -162,7 +173,7 @@ def road_profile(road_class: str = "C", *, speed: float = 20.0, duration: float 
     RoadProfile
     """
     gd0 = class_gd0(road_class)
-    v = check_positive("speed", speed)
+    v = _speed(speed)
     T = (check_positive("length", length) / v if length is not None
          else check_positive("duration", duration))
     fs = check_positive("sample_rate", sample_rate)

@@ -44,6 +44,11 @@ async def _solver(_: Request, exc: optim.SolverError) -> JSONResponse:
     return _problem(500, "Solver breakdown", str(exc), [])
 
 
+async def _unexpected(_: Request, exc: Exception) -> JSONResponse:
+    # A bug, not bad input: say so in the same format, without internals.
+    return _problem(500, "Internal error", f"unexpected {type(exc).__name__}", [])
+
+
 def create_app(settings: Settings | None = None) -> FastAPI:
     """Build the seatopt HTTP application.
 
@@ -59,5 +64,6 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     app.add_exception_handler(RequestValidationError, _validation)
     app.add_exception_handler(optim.InvalidInputError, _invalid)
     app.add_exception_handler(optim.SolverError, _solver)
+    app.add_exception_handler(Exception, _unexpected)
     app.include_router(router)
     return app

@@ -177,9 +177,11 @@ def anova(req: AnovaRequest) -> AnovaResponse:
             raise optim.InvalidInputError(
                 "runs: expected `runs` and `responses`, or a `design` to evaluate",
                 field="runs")
+        if not req.runs or len({len(r) for r in req.runs}) != 1 or not req.runs[0]:
+            raise optim.InvalidInputError(
+                "runs: expected non-empty rows of equal length (one value per factor)",
+                field="runs")
         X = np.asarray(req.runs, dtype=float)
-        if X.ndim != 2:
-            raise optim.InvalidInputError("runs: expected rows of equal length", field="runs")
         space = _space(req.factors) if req.factors else None
         if space is None and not req.coded:
             raise optim.InvalidInputError(

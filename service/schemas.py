@@ -21,25 +21,29 @@ class DesignIn(BaseModel):
     """The seven structural design variables."""
 
     model_config = _STRICT
-    beam_length: float = Field(gt=0, description="Honeycomb inclined beam length l = m, m.")
-    vertical_length: float = Field(gt=0, description="Honeycomb vertical connection d, m.")
-    horizontal_length: float = Field(ge=0, description="Honeycomb horizontal connection L, m.")
-    wall_thickness: float = Field(gt=0, description="Honeycomb wall thickness t, m.")
-    bar_length: float = Field(gt=0, description="Isolator bar length l_d, m.")
-    spring_stiffness: float = Field(gt=0, description="Isolator horizontal spring k, N/m.")
+    beam_length: float = Field(ge=1e-6, le=1.0,
+                               description="Honeycomb inclined beam length l = m, m.")
+    vertical_length: float = Field(ge=1e-6, le=1.0,
+                                   description="Honeycomb vertical connection d, m.")
+    horizontal_length: float = Field(ge=0, le=1.0,
+                                     description="Honeycomb horizontal connection L, m.")
+    wall_thickness: float = Field(ge=1e-6, le=1.0, description="Honeycomb wall thickness t, m.")
+    bar_length: float = Field(ge=1e-6, le=1.0, description="Isolator bar length l_d, m.")
+    spring_stiffness: float = Field(ge=1e-6, le=1e9,
+                                    description="Isolator horizontal spring k, N/m.")
     theta_deg: float = Field(gt=0, lt=180, description="Isolator assembly angle theta, degrees.")
 
 
 def _mass(name: str) -> float:
-    return Field(gt=0, description=f"Mass {name}, kg.")
+    return Field(ge=1e-6, le=1e6, description=f"Mass {name}, kg.")
 
 
 def _stiff(name: str) -> float:
-    return Field(gt=0, description=f"Stiffness {name}, N/m.")
+    return Field(ge=1e-6, le=1e12, description=f"Stiffness {name}, N/m.")
 
 
 def _damp(name: str) -> float:
-    return Field(ge=0, description=f"Damping coefficient {name}, N s/m.")
+    return Field(ge=0, le=1e10, description=f"Damping coefficient {name}, N s/m.")
 
 
 class ParametersIn(BaseModel):
@@ -532,7 +536,7 @@ class RoadIn(BaseModel):
 
     model_config = _STRICT
     road_class: RoadClass = Field("C", description="ISO 8608 class A (best) to H.")
-    speed: float = Field(20.0, gt=0, le=100, description="Vehicle speed, m/s.")
+    speed: float = Field(20.0, ge=0.1, le=100, description="Vehicle speed, m/s.")
 
 
 class ComfortOut(BaseModel):
@@ -580,7 +584,7 @@ class SimulateRequest(BaseModel):
                                           "bump.")
     road: RoadIn = Field(default_factory=RoadIn, description="Road class and speed.")
     bump_height: float = Field(0.05, gt=0, le=0.5, description="Bump height, m.")
-    bump_length: float = Field(0.5, gt=0, le=20, description="Bump length, m.")
+    bump_length: float = Field(0.5, ge=0.01, le=20, description="Bump length, m.")
     duration: float = Field(30.0, gt=0, le=600, description="Simulated time, s.")
     sample_rate: float = Field(400.0, ge=200, le=5000, description="Sample rate, Hz.")
     method: Literal["harmonics", "filtered-noise"] = Field(

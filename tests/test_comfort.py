@@ -114,6 +114,7 @@ def test_seat_from_signals():
 @pytest.mark.parametrize("call,field", [
     (lambda: comfort_metrics(np.array([]), 500.0), "signal"),
     (lambda: comfort_metrics(np.array([1.0, np.nan]), 500.0), "signal"),
+    (lambda: comfort_metrics(np.array([1e300, -1e300]), 500.0), "signal"),
     (lambda: comfort_metrics(np.ones(100), MIN_SAMPLE_RATE / 2), "sample_rate"),
     (lambda: weighting(1.0, "Wz"), "weighting"),
     (lambda: seat_from_signals(np.ones(10), np.ones(9), 500.0), "base_signal"),

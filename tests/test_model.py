@@ -62,8 +62,8 @@ def test_static_limit_is_unity_and_paths_agree(p):
 
 def test_series_cushion_tends_to_tissue_alone():
     f = np.geomspace(0.5, 30, 60)
-    tissue_only = BASE.replace(coupling="parallel", k2c=1e-300, c2c=0.0)
-    stiff = BASE.replace(k2c=1e13, c2c=0.0)
+    tissue_only = BASE.replace(coupling="parallel", k2c=1e-6, c2c=0.0)
+    stiff = BASE.replace(k2c=1e12, c2c=0.0)
     np.testing.assert_allclose(frequency_response(stiff, f).road,
                                frequency_response(tissue_only, f).road, rtol=1e-6)
 
@@ -121,3 +121,9 @@ def test_dof_index_accepts_numbers_and_names():
         dof_index(8)
     with pytest.raises(InvalidInputError, match="dof"):
         dof_index("neck")
+
+
+@pytest.mark.parametrize("field,value", [("m7", 1e-308), ("k3", 1e300), ("c4", 1e20)])
+def test_values_outside_the_physical_ranges_are_refused(field, value):
+    with pytest.raises(InvalidInputError, match=field):
+        dataclasses.replace(BASE, **{field: value})

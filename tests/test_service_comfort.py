@@ -74,6 +74,7 @@ def test_optimise_a8(client):
 
 @pytest.mark.parametrize("path,body,field", [
     ("/v1/simulate", {"road": {"speed": -1}}, "road.speed"),
+    ("/v1/simulate", {"road": {"speed": 5e-324}}, "road.speed"),
     ("/v1/simulate", {"road": {"road_class": "Z"}}, "road.road_class"),
     ("/v1/simulate", {"sample_rate": 100}, "sample_rate"),
     ("/v1/comfort", {"signal": [], "sample_rate": 500}, "signal"),

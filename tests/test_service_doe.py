@@ -102,6 +102,8 @@ BAD = [
     ("/v1/anova", {"runs": MONTGOMERY_X.tolist(), "coded": True,
                    "responses": MONTGOMERY_Y.tolist()[:-1]}, "y", "13 responses"),
     ("/v1/anova", {"runs": [[0, 0]], "responses": [1]}, "factors", "factor bounds"),
+    ("/v1/anova", {"runs": [[0, 0], [1]], "coded": True, "responses": [1, 2]}, "runs",
+     "equal length"),
     ("/v1/doe", {"factors": [{"name": "colour", "low": 0, "high": 1}], "kind": "lhs",
                  "evaluate": {}}, "factors", "expected names among beam_length"),
     ("/v1/doe", {"factors": CUSHION[:1]}, "factors", "at least 2 factors for a ccd"),
