@@ -26,11 +26,11 @@ import math
 import threading
 import time
 from dataclasses import dataclass
+from types import SimpleNamespace
 from typing import Any
 
 import numpy as np
 
-from ._math import casadi_namespace
 from ._tree import Cx, ratios
 from .constraints import normalised_constraints
 from .cushion import cell_modulus_ratio
@@ -57,6 +57,14 @@ IPOPT_STATUS = {
 }
 
 _REFINE_SLOTS = 8
+
+
+def casadi_namespace() -> SimpleNamespace:
+    """CasADi's elementary functions under the names of :data:`optim._math.NUMPY`."""
+    import casadi as ca
+
+    return SimpleNamespace(sin=ca.sin, cos=ca.cos, tan=ca.tan, acos=ca.acos, asin=ca.asin,
+                           sqrt=ca.sqrt, cbrt=lambda x: x ** (1.0 / 3.0))
 
 
 @dataclass(frozen=True, slots=True)
