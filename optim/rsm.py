@@ -204,7 +204,7 @@ class ResponseSurface:
     >>> X, _ = central_composite(2, center=3)
     >>> y = 1 + X[:, 0] - 2 * X[:, 1] ** 2
     >>> rs = ResponseSurface("quadratic").fit(X, y)
-    >>> np.round(rs.coef_, 10).tolist()
+    >>> (np.round(rs.coef_, 10) + 0.0).tolist()
     [1.0, 1.0, 0.0, 0.0, 0.0, -2.0]
     """
 
