@@ -3,9 +3,10 @@
 import control
 import numpy as np
 import pytest
+from scipy.linalg import matrix_balance
 
 from optim import (
-    TAGUCHI_RUN1, frequency_response, frequency_response_direct, get_preset, simulate, sine_input,
+    TAGUCHI_RUN1, frequency_response, get_preset, simulate, sine_input,
     state_space, transmissibility,
 )
 
@@ -15,23 +16,22 @@ from optim import (
 def test_frequency_response_matches_python_control(preset, coupling):
     p = TAGUCHI_RUN1.parameters(get_preset(preset)).replace(coupling=coupling, c7=120.0)
     ss = state_space(p)
-    sys = control.ss(ss.A, ss.B, ss.C, ss.D)
-    f = np.geomspace(0.1, 20.0, 200)
-    ref = sys(2j * np.pi * f)[:7, 0, :]
+    # python-control evaluates C (jwI - A)^-1 B + D on our first-order
+    # realisation. Positions and velocities differ in scale by w, so above
+    # 20 Hz the unbalanced evaluation loses digits (3.6e-9 at 50 Hz on the
+    # viscera); a diagonal similarity (scipy's matrix_balance) leaves the
+    # transfer function unchanged and restores them.
+    Ab, T = matrix_balance(ss.A, permute=False)
+    Ti = np.linalg.inv(T)
+    sys = control.ss(Ab, Ti @ ss.B, ss.C @ T, ss.D)
+    f = np.geomspace(0.1, 80.0, 300)
+    ref = sys(2j * np.pi * f)
     ours = frequency_response(p, f).road[0]
-    assert np.max(np.abs(ours - ref) / np.abs(ref)) < 1e-9
+    assert np.max(np.abs(ours - ref[:7, 0, :]) / np.abs(ref[:7, 0, :])) < 1e-9
     # velocity outputs are j w times the displacement
-    vel = sys(2j * np.pi * f)[7:14, 0, :]
-    np.testing.assert_allclose(vel, 2j * np.pi * f * ours, rtol=1e-9)
-    # Above 20 Hz the responses fall to ~1e-6 and the first-order evaluation
-    # C (jwI - A)^-1 B loses digits to cancellation (3.6e-9 at 50 Hz for the
-    # viscera); the second-order dense solve still agrees with ours to 1e-13.
-    f = np.geomspace(20.0, 80.0, 40)
-    ref = sys(2j * np.pi * f)[:7, 0, :]
-    ours = frequency_response(p, f).road[0]
-    assert np.max(np.abs(ours - ref) / np.abs(ref)) < 1e-7
-    direct = frequency_response_direct(p, f).road[0]
-    assert np.max(np.abs(ours - direct) / np.abs(direct)) < 1e-12
+    np.testing.assert_allclose(ref[7:14, 0, :], 2j * np.pi * f * ours, rtol=1e-9)
+    raw = control.ss(ss.A, ss.B, ss.C, ss.D)(2j * np.pi * f[f <= 20.0])[:7, 0, :]
+    assert np.max(np.abs(ours[:, f <= 20.0] - raw) / np.abs(raw)) < 1e-9
 
 
 @pytest.mark.parametrize("freq", [1.0, 4.0, 10.0])
