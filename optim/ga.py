@@ -107,4 +107,5 @@ def solve_ga(problem: DesignProblem, *, pop_size: int = 40, generations: int = 6
         else "no feasible design found; violated: " + ", ".join(violated),
         iterations=len(history), evaluations=count[0], wall_time=wall,
         stats={"history": history, "pop_size": pop_size, "generations": generations,
-               "seed": seed})
+               "generations_run": len(history), "seed": seed,
+               "stopped_by": "time_limit" if timed_out else "generations"})

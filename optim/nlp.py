@@ -380,6 +380,8 @@ class DesignNLP:
                 message=best.message, iterations=total_it, evaluations=total_ev,
                 wall_time=wall,
                 stats={"starts": spread, "feasible_starts": len(ok),
+                       "starts_requested": starts,
+                       "stopped_by": "time_limit" if len(results) < len(U0) else "starts",
                        "spread": {"best": float(objs.min()), "median": float(np.median(objs)),
                                   "worst": float(objs.max())},
                        "evaluations_to_best": sum(r.evaluations for r in

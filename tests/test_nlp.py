@@ -102,3 +102,11 @@ def test_settings_and_subsets():
     margin = next(c for c in res.constraints if c.name == "isolator_load_margin")
     assert margin.value >= 0.3 - 1e-9
     assert res.design["beam_length"] == PRE.design.beam_length  # fixed at run 1
+
+
+def test_time_limits_stop_the_solvers():
+    pb = DesignProblem(preset=PRE, objective=Objective(kind="band_peak"))
+    ga = solve_ga(pb, generations=500, time_limit=0.5)
+    assert ga.stats["stopped_by"] == "time_limit" and ga.stats["generations_run"] < 500
+    nlp = solve_nlp(pb, starts=40, time_limit=0.3)
+    assert nlp.stats["stopped_by"] == "time_limit" and len(nlp.stats["starts"]) < 40
