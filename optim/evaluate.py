@@ -1,5 +1,5 @@
-"""One-call evaluation of a design or parameter set: what the service and
-the CLI report for it."""
+"""One-call evaluation of a design or parameter set: everything
+``POST /v1/evaluate`` reports for it."""
 
 from __future__ import annotations
 

@@ -217,7 +217,6 @@ class StudyReport:
     methods: list[MethodRow] = field(default_factory=list)
     plot: Path | None = None
     methods_plot: Path | None = None
-    lines: list[str] = field(default_factory=list)
 
     def format(self) -> str:
         """Plain-text tables for a terminal."""
@@ -247,7 +246,6 @@ class StudyReport:
             out += self._format_taguchi(self.taguchi)
         if self.methods:
             out += self._format_methods(self.methods)
-        out += self.lines
         for p in (self.plot, self.methods_plot):
             if p:
                 out.append(f"plot: {p}")
