@@ -14,6 +14,7 @@ from typing import Literal
 
 import numpy as np
 
+from .constraints import ConstraintSettings, evaluate_constraints
 from .design import DESIGN_VARIABLES, TAGUCHI_RUN1, Design, Preset
 from .doe import (
     DesignSpace,
@@ -30,7 +31,7 @@ from .taguchi import TaguchiResult, analyse
 
 __all__ = [
     "BuiltDesign", "build_design", "designs_from_runs",
-    "evaluate_runs", "rsm_on_model", "TaguchiOnModel", "taguchi_on_model",
+    "evaluate_runs", "rsm_on_model", "TaguchiOnModel", "taguchi_on_model", "region_check",
 ]
 
 
@@ -240,3 +241,22 @@ def taguchi_on_model(array: str, levels: Mapping[str, Sequence[float]], preset: 
                                                                         strict=True)}
     conf, _ = evaluate_runs(list(best), np.array([list(best.values())]), preset, spec, base)
     return TaguchiOnModel(levels=L, values=Z, y=y, result=res, confirmation=float(conf[0]))
+
+
+def region_check(names: Sequence[str], Z: np.ndarray, preset: Preset,
+                 settings: ConstraintSettings | None = None, base: Design = TAGUCHI_RUN1
+                 ) -> list[list[str]]:
+    """Design constraints each run violates (the optimisers' definition).
+
+    Returns, per run, the names from :mod:`optim.constraints` that do not
+    hold; a run that cannot be built at all lists ``"buildable"``.
+    """
+    settings = settings or ConstraintSettings()
+    out: list[list[str]] = []
+    for d in designs_from_runs(names, Z, base):
+        if isinstance(d, InfeasibleDesignError):
+            out.append(["buildable"])
+            continue
+        out.append([r.name for r in evaluate_constraints(d, preset, settings)
+                    if not r.satisfied])
+    return out

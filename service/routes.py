@@ -147,14 +147,15 @@ def _finite(v: float) -> float | None:
 def doe(req: DoeRequest) -> DoeResponse:
     """Build a design (CCD, factorial, Box-Behnken, LHS), optionally evaluated on the model."""
     built = _build(req)
-    y = reasons = None
+    y = reasons = violated = None
     if req.evaluate is not None:
         preset, spec, base = _model(req.evaluate)
         vals, reasons = exp.evaluate_runs(built.space.names, built.actual, preset, spec, base)
         y = [_finite(v) for v in vals]
+        violated = exp.region_check(built.space.names, built.actual, preset, base=base)
     return DoeResponse(factors=list(built.space.names), coded=built.coded.tolist(),
                        actual=built.actual.tolist(), alpha=built.alpha, responses=y,
-                       infeasible=reasons)
+                       infeasible=reasons, violated=violated)
 
 
 def _opt(v):

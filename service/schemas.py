@@ -258,6 +258,8 @@ class DoeResponse(BaseModel):
     responses: list[float | None] | None = Field(
         description="Model response per run (null where the run cannot be built).")
     infeasible: list[str | None] | None = Field(description="Why a run could not be built.")
+    violated: list[list[str]] | None = Field(
+        None, description="Design constraints (optim.constraints defaults) each run violates.")
 
 
 class AnovaRequest(BaseModel):

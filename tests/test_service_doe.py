@@ -29,6 +29,18 @@ def test_doe_ccd_evaluated_on_the_model(client):
     assert len(body["coded"]) == 30 and body["alpha"] == 1.0
     assert body["responses"][-1] == pytest.approx(CENTRE, abs=1e-4)
     assert all(v is None for v in body["infeasible"])
+    # the same constraint definition as the optimisers: some runs of the
+    # study's cushion space sag too much or crowd the cell walls
+    flat = {name for run in body["violated"] for name in run}
+    assert flat <= {"wall_clearance", "cushion_compression", "thickness_ratio"}
+    assert "cushion_compression" in flat
+    from optim import get_preset
+    from optim.constraints import evaluate_constraints
+    from optim.design import TAGUCHI_RUN1
+    d = TAGUCHI_RUN1.replace(**dict(zip(body["factors"], body["actual"][0], strict=True)))
+    expected = [r.name for r in evaluate_constraints(d, get_preset("study-calibrated"))
+                if not r.satisfied]
+    assert body["violated"][0] == expected
 
 
 def test_doe_reports_infeasible_runs_instead_of_failing(client):
