@@ -61,7 +61,7 @@ def solve_ga(problem: DesignProblem, *, pop_size: int = 40, generations: int = 6
     infeasible = problem.contradiction_result("ga", t0)
     if infeasible is not None:
         return infeasible
-    n_g = len(problem.table(problem.fixed.as_dict())) - 2 * len(problem.free)
+    n_g = len(problem.constraint_values(problem.fixed.as_dict()))
     history: list[tuple[int, float | None]] = []
     count = [0]
 

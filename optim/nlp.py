@@ -241,7 +241,7 @@ class DesignNLP:
     # -- solving ----------------------------------------------------------------
     def _start_alpha(self, u: np.ndarray) -> float:
         x = self.problem.values(u)
-        a = self.problem._alpha(x)
+        a = self.problem.equilibrium_angle(x)
         a0 = math.radians(x["theta_deg"]) / 2
         if not np.isfinite(a):
             a = 0.5 * (float(qzs_angle(a0)) + a0)

@@ -117,7 +117,9 @@ class DesignProblem:
         span = np.where(self.upper > self.lower, self.upper - self.lower, 1.0)
         return (np.array([d[n] for n in self.free]) - self.lower) / span
 
-    def _alpha(self, x: Mapping[str, float]) -> float:
+    def equilibrium_angle(self, x: Mapping[str, float]) -> float:
+        """Isolator bar inclination at static equilibrium of a design, rad
+        (NaN when it snaps through)."""
         iso = self.fixed.replace(**{k: x[k] for k in ("bar_length", "spring_stiffness",
                                                        "theta_deg")}).isolator(self.preset)
         return iso.equilibrium_angle(self.preset.supported_mass * STANDARD_GRAVITY / iso.count)
@@ -153,7 +155,7 @@ class DesignProblem:
     def constraint_values(self, x: Mapping[str, float]) -> np.ndarray:
         """Normalised constraints (``g <= 0``) of a design; 1e3 where a
         quantity is undefined (an isolator that snaps through)."""
-        a = self._alpha(x)
+        a = self.equilibrium_angle(x)
         with np.errstate(invalid="ignore", divide="ignore"):
             g = np.array(normalised_constraints(x, a, self.preset, self.settings), dtype=float)
         return np.where(np.isfinite(g), g, 1e3)

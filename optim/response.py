@@ -308,8 +308,8 @@ def band_peak(params: SystemParameters, dof: int | str = 5, reference: Reference
     peaks = find_peaks(params, dof, reference, band_hz, points)
     lo, hi = band_hz
     mag = _scalar_mag(params, dof, reference)
-    edges = [Peak(frequency_hz=x, magnitude=mag(x), level_db=float(to_db(mag(x))))
-             for x in (lo, hi)]
+    edges = [Peak(frequency_hz=x, magnitude=m, level_db=float(to_db(m)))
+             for x, m in ((lo, mag(lo)), (hi, mag(hi)))]
     return max(peaks + edges, key=lambda p: p.magnitude)
 
 

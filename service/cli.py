@@ -14,9 +14,16 @@ import optim
 __all__ = ["main"]
 
 
+def _params(args: argparse.Namespace) -> optim.SystemParameters:
+    """The preset's parameters, or its baseline design changed by ``--set``."""
+    preset = optim.get_preset(args.preset)
+    if not args.set:
+        return preset.parameters
+    return preset.design.replace(**dict(args.set)).parameters(preset)
+
+
 def _evaluate(args: argparse.Namespace) -> int:
-    params = optim.TAGUCHI_RUN1.replace(**dict(args.set or [])).parameters(
-        optim.get_preset(args.preset)) if args.set else optim.get_preset(args.preset).parameters
+    params = _params(args)
     band = (args.start, args.stop)
     peaks = optim.find_peaks(params, args.dof, args.reference, band_hz=band)
     print(f"preset {args.preset}: {args.dof} / {args.reference} transmissibility")
@@ -104,9 +111,7 @@ def _simulate(args: argparse.Namespace) -> int:
     from optim.plotting import plot_time_series
     from optim.ride import simulate_ride
 
-    preset = optim.get_preset(args.preset)
-    params = (optim.TAGUCHI_RUN1.replace(**dict(args.set)).parameters(preset) if args.set
-              else preset.parameters)
+    params = _params(args)
     sim = simulate_ride(params, args.road_class, args.speed, duration=args.duration,
                         sample_rate=args.sample_rate, method=args.method, seed=args.seed,
                         daily_duration=args.hours * 3600)

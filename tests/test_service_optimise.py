@@ -18,6 +18,7 @@ def test_nlp_default_request(client):
     assert r.status_code == 200
     body = r.json()
     assert body["status"] == "optimal" and body["success"]
+    # golden value: the constrained 4 Hz optimum of the README's methods table
     assert body["objective"] == pytest.approx(0.31261, abs=1e-4)
     names = {c["name"] for c in body["constraints"] if c["active"]}
     assert "isolator_load_margin" in names
