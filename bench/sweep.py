@@ -7,15 +7,16 @@ travel) swept over a seeded Latin hypercube of ``--designs`` designs in chunks o
 
 * ``local``: :func:`optim.sweep.sweep` in this process;
 * ``dask-1``, ``dask-2``: a ``distributed.LocalCluster`` on loopback with 1 and 2
-  single-threaded worker processes (one BLAS thread each, glibc's default
-  allocator settings), warmed up first (each worker imports seatopt and loads the
-  compiled kernels before the timed run).
+  single-threaded worker processes (one Dask thread, one BLAS thread and one
+  numba thread each, glibc's default allocator settings), warmed up first (each
+  worker imports seatopt and loads the compiled kernels before the timed run).
 
-Prints each executor's wall time and rows (design x occupant x scenario) per
-second, the speed-up from 1 to 2 workers (goal >= 1.8 on a 2-core machine), and
-checks the three tables are identical bit for bit. Exits non-zero if they are not.
+Prints each executor's best wall time of ``--repeat`` runs (and every run) and
+rows (design x occupant x scenario) per second, the speed-up from 1 to 2
+workers (goal >= 1.8 on a 2-core machine), and checks the three tables are
+identical bit for bit. Exits non-zero if they are not.
 
-Run: ``python bench/sweep.py [--designs 16384] [--chunk-size 128]``.
+Run: ``python bench/sweep.py [--designs 16384] [--chunk-size 128] [--repeat 3]``.
 """
 
 from __future__ import annotations
@@ -39,6 +40,7 @@ def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--designs", type=int, default=16384)
     ap.add_argument("--chunk-size", type=int, default=128)
+    ap.add_argument("--repeat", type=int, default=3, help="timed runs per executor (best kept)")
     args = ap.parse_args()
     for var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
         os.environ.setdefault(var, "1")  # inherited by the workers
@@ -51,6 +53,11 @@ def main() -> int:
     # afresh, and a chunk computes 1.5x slower than in a plain process (measured).
     env = dict(dask.config.get("distributed.nanny.pre-spawn-environ"))
     env.pop("MALLOC_TRIM_THRESHOLD_", None)
+    # One core per worker: numba's parallel kernel would otherwise start a thread
+    # per core in every worker, so "1 worker" would already use both cores for the
+    # kernel and 2 workers would oversubscribe them (measured: 1.5-1.65x instead
+    # of 2x). The in-process run keeps numba's default, every core.
+    env["NUMBA_NUM_THREADS"] = "1"
     dask.config.set({"distributed.nanny.pre-spawn-environ": env})
 
     from optim import get_preset
@@ -63,9 +70,16 @@ def main() -> int:
     sweep(rp, warm, chunk_size=args.chunk_size)  # compile / load kernels here too
 
     results, times = {}, {}
-    t = time.perf_counter()
-    results["local"] = sweep(rp, U, chunk_size=args.chunk_size)
-    times["local"] = time.perf_counter() - t
+
+    def timed(name, **kw):
+        runs = []
+        for _ in range(args.repeat):
+            t = time.perf_counter()
+            results[name] = sweep(rp, U, chunk_size=args.chunk_size, **kw)
+            runs.append(time.perf_counter() - t)
+        times[name] = runs
+
+    timed("local")
     for n in (1, 2):
         with (
             LocalCluster(
@@ -81,9 +95,7 @@ def main() -> int:
             # every worker imports seatopt and runs a chunk before the timed run
             client.run(lambda: __import__("optim.sweep"))
             sweep(rp, warm, chunk_size=max(1, len(warm) // (2 * n)), executor=client)
-            t = time.perf_counter()
-            results[f"dask-{n}"] = sweep(rp, U, chunk_size=args.chunk_size, executor=client)
-            times[f"dask-{n}"] = time.perf_counter() - t
+            timed(f"dask-{n}", executor=client)
 
     rows = results["local"].rows
     print(
@@ -91,9 +103,12 @@ def main() -> int:
         f"{len(rp.scenarios)} scenarios = {rows} rows, chunks of {args.chunk_size} designs, "
         f"{os.cpu_count()} cores"
     )
-    for name, dt in times.items():
-        print(f"  {name:8s} {dt:7.2f} s  {rows / dt:12,.0f} rows/s")
-    speedup = times["dask-1"] / times["dask-2"]
+    print(f"  best of {args.repeat} runs (all runs, s)")
+    for name, runs in times.items():
+        dt = min(runs)
+        every = ", ".join(f"{r:.2f}" for r in runs)
+        print(f"  {name:8s} {dt:7.2f} s  {rows / dt:12,.0f} rows/s  ({every})")
+    speedup = min(times["dask-1"]) / min(times["dask-2"])
     print(f"  speed-up 1 -> 2 workers: {speedup:.2f}x (goal >= 1.8x)")
     same = all(_same(results["local"].columns, r.columns) for r in results.values())
     print(f"  identical tables across executors: {same}")

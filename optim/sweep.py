@@ -402,19 +402,22 @@ def _on_dask(client, problem, U, bounds, progress, stop) -> dict[int, dict[str, 
             "the Dask executor needs dask[distributed]: pip install 'seatopt[dask]'"
         ) from exc
     token = tokenize(problem, U)
-    futures = {
-        client.submit(
-            sweep_chunk,
-            problem,
-            U[a:b],
-            a,
-            i,
-            key=f"seatopt-sweep-{token}-{i}",
-            pure=False,
-            retries=2,
-        ): i
-        for i, (a, b) in enumerate(bounds)
-    }
+    # The problem is sent to every worker once, not pickled into each task, and
+    # the chunks go to the scheduler as one graph: the client and scheduler share
+    # the workers' cores on a small machine, so their per-task work matters.
+    [shared] = client.scatter([problem], broadcast=True, hash=False)
+    keys = [f"seatopt-sweep-{token}-{i}" for i in range(len(bounds))]
+    submitted = client.map(
+        sweep_chunk,
+        [shared] * len(bounds),
+        [U[a:b] for a, b in bounds],
+        [a for a, _ in bounds],
+        list(range(len(bounds))),
+        key=keys,
+        pure=False,
+        retries=2,
+    )
+    futures = {fut: i for i, fut in enumerate(submitted)}
     parts: dict[int, dict[str, Any]] = {}
     try:
         ac = as_completed(list(futures), loop=client.loop)
@@ -428,14 +431,13 @@ def _on_dask(client, problem, U, bounds, progress, stop) -> dict[int, dict[str, 
                     break
                 time.sleep(0.05)
                 continue
-            for fut in batch:
-                i = futures[fut]
-                if i not in parts:
-                    parts[i] = fut.result()
-                    if progress is not None:
-                        progress(len(parts))
+            new = [fut for fut in batch if futures[fut] not in parts]
+            for fut, part in zip(new, client.gather(new), strict=True):
+                parts[futures[fut]] = part
+            if new and progress is not None:
+                progress(len(parts))
     finally:
-        client.cancel(list(futures))
+        client.cancel([*futures, shared])
     missing = [i for i in range(len(bounds)) if i not in parts]
     if missing:
         raise RuntimeError(f"the sweep lost chunks {missing}")
