@@ -47,3 +47,27 @@ def test_bad_time_inputs(run1_params, road, dt, field):
 def test_series_time_model_needs_interface_damping(run1_params):
     with pytest.raises(InvalidInputError, match="c2 \\+ c2c"):
         simulate(run1_params.replace(c2=0.0, c2c=0.0), np.zeros(10), 1e-3)
+
+
+@pytest.mark.parametrize("preset", ["literature", "study-calibrated"])
+@pytest.mark.parametrize("method", ["foh", "zoh"])
+def test_modal_propagation_is_dlsims_recursion(preset, method, monkeypatch):
+    """The modal path (diagonalised Ad, one lfilter per mode, blocks with carried
+    state) reproduces scipy's dlsim sample by sample; the block size is shrunk
+    so the record spans several blocks."""
+    import optim
+    from optim import timedomain as td
+    from optim.road import road_profile
+
+    params = optim.resolve_parameters(preset)
+    dt = 1 / 400
+    road = road_profile("C", speed=20.0, duration=12.0, sample_rate=400, seed=3).height
+    monkeypatch.setattr(td, "_BLOCK", 1000)  # 4,800 samples: 5 blocks
+    modal = simulate(params, road, dt, method=method)
+    monkeypatch.setattr(td, "_MAX_MODAL_CONDITION", 0.0)  # forces scipy's dlsim
+    reference = simulate(params, road, dt, method=method)
+    for name in ("displacement", "velocity", "acceleration"):
+        a, b = getattr(modal, name), getattr(reference, name)
+        scale = np.abs(b).max(axis=1, keepdims=True)
+        assert np.abs(a - b).max(axis=1).max() <= 1e-9 * scale.max()
+        assert np.all(np.abs(a - b) <= 1e-9 * scale)
