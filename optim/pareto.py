@@ -30,7 +30,7 @@ from typing import Any
 
 import numpy as np
 
-from .errors import InvalidInputError
+from .errors import Cancelled, InvalidInputError
 from .ga import ParetoSet, solve_nsga2
 from .robust import RobustProblem
 from .robust_nlp import RobustNLP
@@ -91,6 +91,7 @@ def epsilon_front(
     progress: Callable[[int], None] | None = None,
     time_limit: float | None = None,
     max_iterations: int = 150,
+    should_stop: Callable[[], bool] | None = None,
 ) -> ParetoFront:
     """The comfort-travel front by the epsilon-constraint method.
 
@@ -119,10 +120,17 @@ def epsilon_front(
         IPOPT iterations per start of the constrained solves (warm-started,
         they converge in a few dozen; an infeasible limit is given up after
         this many).
+    should_stop : callable, optional
+        Passed to every solve; True raises :class:`~optim.errors.Cancelled`.
 
     Returns
     -------
     ParetoFront
+
+    Raises
+    ------
+    optim.Cancelled
+        If ``should_stop`` returned True.
     """
     if isinstance(points, bool) or not isinstance(points, int) or points < 1:
         raise InvalidInputError(f"points: expected an integer >= 1, got {points!r}", field="points")
@@ -142,9 +150,19 @@ def epsilon_front(
     def remaining() -> float | None:
         return None if time_limit is None else max(time_limit - (time.perf_counter() - t0), 1e-3)
 
+    def check(status: str) -> None:
+        if status == "cancelled" or (should_stop is not None and should_stop()):
+            raise Cancelled("the Pareto front was cancelled")
+
     first = solver.solve(
-        starts=1, basins=basins, screening=screening, seed=seed, time_limit=remaining()
+        starts=1,
+        basins=basins,
+        screening=screening,
+        seed=seed,
+        time_limit=remaining(),
+        should_stop=should_stop,
     )
+    check(first.status)
     evals = first.evaluations
     if progress:
         progress(1)
@@ -173,7 +191,9 @@ def epsilon_front(
             limits=(float(e) / sig, cushion),
             time_limit=remaining(),
             max_iterations=max_iterations,
+            should_stop=should_stop,
         )
+        check(res.status)
         evals += res.evaluations
         done += 1
         if progress:
@@ -370,6 +390,7 @@ def compare_fronts(
     generations: int = 40,
     progress: Callable[[int], None] | None = None,
     time_limit: float | None = None,
+    should_stop: Callable[[], bool] | None = None,
 ) -> ParetoComparison:
     """The epsilon-constraint front and NSGA-II on one problem, with
     hypervolumes on a common reference point and the dominance check.
@@ -384,6 +405,8 @@ def compare_fronts(
     progress : callable, optional
     time_limit : float, s, optional
         Budget of each of the two methods.
+    should_stop : callable, optional
+        Passed to both methods; True raises :class:`~optim.errors.Cancelled`.
     """
     front = epsilon_front(
         problem,
@@ -394,10 +417,18 @@ def compare_fronts(
         basins=basins,
         progress=progress,
         time_limit=time_limit,
+        should_stop=should_stop,
     )
     ns = solve_nsga2(
-        problem, pop_size=pop_size, generations=generations, seed=seed, time_limit=time_limit
+        problem,
+        pop_size=pop_size,
+        generations=generations,
+        seed=seed,
+        time_limit=time_limit,
+        should_stop=should_stop,
     )
+    if ns.stats["stopped_by"] == "cancelled":
+        raise Cancelled("the Pareto front was cancelled")
     allF = np.vstack([front.F, ns.F]) if len(ns.F) else front.F
     ref = (float(allF[:, 0].max()) * 1.05, float(allF[:, 1].max()) * 1.05)
     return ParetoComparison(

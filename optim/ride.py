@@ -16,6 +16,7 @@
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Literal
 
@@ -36,6 +37,7 @@ from .comfort import (
     time_to_reach,
     weighted_rms_from_psd,
 )
+from .errors import Cancelled
 from .model import SystemParameters, dof_index
 from .response import frequency_grid, frequency_response
 from .road import DEFAULT_BAND, RoadProfile, road_profile, temporal_psd
@@ -190,6 +192,7 @@ def simulate_ride(
     kind: Weighting = "Wk",
     daily_duration: float = 8 * 3600.0,
     settle: float = 10.0,
+    should_stop: Callable[[], bool] | None = None,
 ) -> RideSimulation:
     """Simulate the head acceleration on a generated road and evaluate it.
 
@@ -202,7 +205,16 @@ def simulate_ride(
     kind : weighting
     daily_duration : float, s
     settle : float, s
+    should_stop : callable, optional
+        Checked after the road, during the simulation (see
+        :func:`optim.timedomain.simulate`) and before the metrics; True raises
+        :class:`~optim.errors.Cancelled`.
     """
+
+    def check() -> None:
+        if should_stop is not None and should_stop():
+            raise Cancelled("the ride simulation was cancelled")
+
     check_positive("duration", duration)
     settle = max(float(settle), 0.0)
     road = road_profile(
@@ -213,7 +225,9 @@ def simulate_ride(
         method=method,
         seed=seed,
     )
-    resp = simulate(params, road.height, 1.0 / sample_rate)
+    check()
+    resp = simulate(params, road.height, 1.0 / sample_rate, should_stop=should_stop)
+    check()
     k0 = int(round(settle * sample_rate))
     acc = resp.head_acceleration()[k0:]
     metrics = comfort_metrics(acc, sample_rate, kind=kind, daily_duration=daily_duration)

@@ -272,12 +272,14 @@ class RobustNLP:
         seed: int,
         separation: float = 0.15,
         deadline: float | None = None,
+        should_stop: Callable[[], bool] | None = None,
     ) -> tuple[np.ndarray, dict[str, Any]]:
         """Starts from a screened Sobol sample (see :func:`optim.nlp.distinct_starts`).
 
-        With a ``deadline`` (a :func:`time.perf_counter` value) the sample is
-        screened in chunks and the screening stops at the deadline (the
-        designs screened so far are used; ``info["size"]`` says how many).
+        The sample is screened in chunks of 64 designs; at a ``deadline`` (a
+        :func:`time.perf_counter` value) or when ``should_stop`` returns True the
+        screening stops (the designs screened so far are used; ``info["size"]``
+        says how many).
         """
         from scipy.stats import qmc
 
@@ -287,7 +289,10 @@ class RobustNLP:
         fs: list[np.ndarray] = []
         Gs: list[np.ndarray] = []
         for i in range(0, len(S), 64):
-            if deadline is not None and fs and time.perf_counter() >= deadline:
+            if fs and (
+                (deadline is not None and time.perf_counter() >= deadline)
+                or (should_stop is not None and should_stop())
+            ):
                 break
             f, G = self.problem.screen(S[i : i + 64])
             fs.append(f)
@@ -449,6 +454,8 @@ class RobustNLP:
         progress : callable, optional
             Called with the number of finished starts.
         should_stop : callable, optional
+            Checked between screening chunks and at every IPOPT iteration;
+            True stops the solve with status ``cancelled``.
 
         Returns
         -------
@@ -490,7 +497,9 @@ class RobustNLP:
         }
         U_s = np.zeros((0, self._nf))
         if screening > 0 and basins > 0:
-            U_s, screen_info = self.screened_starts(screening, basins, seed, deadline=deadline)
+            U_s, screen_info = self.screened_starts(
+                screening, basins, seed, deadline=deadline, should_stop=should_stop
+            )
             self.last_screened = U_s
         U_h = ((latin_hypercube(self._nf, max(starts, 2), seed) + 1.0) / 2.0)[:starts]
         plan: list[tuple[str, np.ndarray]] = []

@@ -25,6 +25,7 @@ from typing import Any
 
 import numpy as np
 
+from .errors import Cancelled
 from .ga import solve_ga
 from .result import SolveResult
 from .robust import Assessment, RobustProblem, assess
@@ -209,6 +210,7 @@ def compare_robust(
     ga_generations: int = 40,
     time_limit: float | None = None,
     progress: Callable[[int], None] | None = None,
+    should_stop: Callable[[], bool] | None = None,
 ) -> RobustComparison:
     """Solve the nominal and robust problems and compare them.
 
@@ -227,12 +229,25 @@ def compare_robust(
         crossed array, a few dozen batched evaluations, is not limited).
     progress : callable, optional
         Called after each finished stage (1..4).
+    should_stop : callable, optional
+        Passed to the solvers and checked between stages.
 
     Returns
     -------
     RobustComparison
+
+    Raises
+    ------
+    optim.Cancelled
+        If ``should_stop`` returned True.
     """
     t0 = time.perf_counter()
+
+    def check(*results: SolveResult | None) -> None:
+        if (should_stop is not None and should_stop()) or any(
+            r is not None and r.status == "cancelled" for r in results
+        ):
+            raise Cancelled("the robust comparison was cancelled")
 
     def remaining() -> float | None:
         return (
@@ -243,14 +258,13 @@ def compare_robust(
 
     rp = problem
     nom_rp = dataclasses.replace(rp, population=rp.population.nominal(rp.base.preset))
-    nominal = RobustNLP(nom_rp).solve(
-        starts=starts, basins=basins, screening=screening, seed=seed, time_limit=remaining()
-    )
+    settings = dict(starts=starts, basins=basins, screening=screening, seed=seed)
+    nominal = RobustNLP(nom_rp).solve(**settings, time_limit=remaining(), should_stop=should_stop)
+    check(nominal)
     if progress:
         progress(1)
-    robust = RobustNLP(rp).solve(
-        starts=starts, basins=basins, screening=screening, seed=seed, time_limit=remaining()
-    )
+    robust = RobustNLP(rp).solve(**settings, time_limit=remaining(), should_stop=should_stop)
+    check(robust)
     if progress:
         progress(2)
     na = assess(rp, nominal.design) if nominal.design else None
@@ -262,11 +276,17 @@ def compare_robust(
         cost = float(rob_n[0] / nom_n[0] - 1.0)
     g = (
         solve_ga(
-            rp, pop_size=ga_pop_size, generations=ga_generations, seed=seed, time_limit=remaining()
+            rp,
+            pop_size=ga_pop_size,
+            generations=ga_generations,
+            seed=seed,
+            time_limit=remaining(),
+            should_stop=should_stop,
         )
         if ga
         else None
     )
+    check(g)
     if progress:
         progress(3)
     t = crossed_array(rp) if taguchi else None

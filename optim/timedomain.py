@@ -15,6 +15,7 @@ Python loop; a state matrix whose eigenvectors are too ill-conditioned for that
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Literal
 
@@ -22,7 +23,7 @@ import numpy as np
 from scipy.signal import cont2discrete, dlsim, lfilter
 
 from ._validate import check_nonnegative, check_positive
-from .errors import InvalidInputError
+from .errors import Cancelled, InvalidInputError
 from .model import SystemParameters, dof_index, state_space
 
 __all__ = ["TimeResponse", "simulate", "sine_input", "half_sine_bump"]
@@ -31,6 +32,8 @@ __all__ = ["TimeResponse", "simulate", "sine_input", "half_sine_bump"]
 _BLOCK = 1 << 15
 #: Largest condition number of the eigenvector matrix used for the modal path.
 _MAX_MODAL_CONDITION = 1e6
+#: Offset of the modes' input, relative to the road's peak (see :func:`_propagate`).
+_SUBNORMAL_GUARD = 1e-150
 
 
 @dataclass(frozen=True, slots=True)
@@ -67,7 +70,12 @@ def _signal(name: str, x: np.ndarray) -> np.ndarray:
 
 
 def simulate(
-    params: SystemParameters, road: np.ndarray, dt: float, method: Literal["foh", "zoh"] = "foh"
+    params: SystemParameters,
+    road: np.ndarray,
+    dt: float,
+    method: Literal["foh", "zoh"] = "foh",
+    *,
+    should_stop: Callable[[], bool] | None = None,
 ) -> TimeResponse:
     """Simulate the model from rest under a sampled road displacement.
 
@@ -81,6 +89,9 @@ def simulate(
     method : {"foh", "zoh"}
         Hold between samples: first-order (exact for a piecewise-linear
         road, default) or zero-order.
+    should_stop : callable, optional
+        Checked between blocks of 32,768 samples; True raises
+        :class:`~optim.errors.Cancelled`.
 
     Returns
     -------
@@ -97,7 +108,7 @@ def simulate(
     Cout = np.vstack([ss.C, ss.Ca])
     Dout = np.vstack([ss.D, ss.Da])
     Ad, Bd, Cd, Dd, _ = cont2discrete((ss.A, ss.B, Cout, Dout), dt, method=method)
-    y = _propagate(Ad, Bd, Cd, Dd, u)
+    y = _propagate(Ad, Bd, Cd, Dd, u, should_stop)
     if y is None:
         _, y, _ = dlsim((Ad, Bd, Cd, Dd, dt), u[:, None])
         y = y.T
@@ -109,7 +120,12 @@ def simulate(
 
 
 def _propagate(
-    Ad: np.ndarray, Bd: np.ndarray, Cd: np.ndarray, Dd: np.ndarray, u: np.ndarray
+    Ad: np.ndarray,
+    Bd: np.ndarray,
+    Cd: np.ndarray,
+    Dd: np.ndarray,
+    u: np.ndarray,
+    should_stop: Callable[[], bool] | None = None,
 ) -> np.ndarray | None:
     """Outputs ``y[:, k] = Cd x_k + Dd u_k`` of ``x_{k+1} = Ad x_k + Bd u_k`` from
     ``x_0 = 0`` (single input), shape (outputs, N); None when ``Ad`` is not safely
@@ -124,14 +140,22 @@ def _propagate(
     lam, b = lam[keep], b[keep]
     W = (Cd @ V)[:, keep] * np.where(lam.imag > 0, 2.0, 1.0)
     Wr, Wi = np.ascontiguousarray(W.real), np.ascontiguousarray(W.imag)
+    # A decaying tail (a bump, then a flat road) would reach subnormal numbers,
+    # which the FPU computes ~100x slower (a 600 s bump record: 9 s instead of
+    # 1 s). The modes' input is raised by 1e-150 of the road's peak, which keeps
+    # every state far above them and moves the outputs by ~1e-150 of their peak.
+    floor = _SUBNORMAL_GUARD * float(np.max(np.abs(u)))
     y = np.empty((Cd.shape[0], u.size))
     zi = np.zeros((lam.size, 1), dtype=complex)
     z = np.empty((lam.size, min(_BLOCK, u.size)), dtype=complex)
     for a in range(0, u.size, _BLOCK):
+        if should_stop is not None and should_stop():
+            raise Cancelled("the time simulation was cancelled")
         ub = u[a : a + _BLOCK]
         zb = z[:, : ub.size]
+        ug = ub + floor
         for i in range(lam.size):  # z_i[k+1] = lam_i z_i[k] + b_i u[k]
-            zb[i], zi[i] = lfilter([0.0, b[i]], [1.0, -lam[i]], ub, zi=zi[i])
+            zb[i], zi[i] = lfilter([0.0, b[i]], [1.0, -lam[i]], ug, zi=zi[i])
         y[:, a : a + ub.size] = Wr @ zb.real - Wi @ zb.imag + Dd[:, :1] * ub[None, :]
     return y
 

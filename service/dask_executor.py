@@ -8,12 +8,20 @@ semantics stay those of :class:`~service.executor.ProcessExecutor`:
 * progress: the task sets a ``distributed.Variable`` (the units done), which
   :meth:`DaskHandle.poll` reads;
 * cancel: :meth:`DaskHandle.cancel` sets a ``distributed.Event`` that the
-  computation's ``should_stop`` reads (at most every 0.1 s), so it stops at its
-  next check (IPOPT iteration, GA generation, study step, sweep chunk) and the
-  task returns ``cancelled``; past the grace time the future is cancelled and
-  the job reported cancelled. Dask cannot kill a running task's thread, so a
-  computation that never checks ``should_stop`` keeps its worker thread busy
-  until it ends (its result is discarded);
+  computation's ``should_stop`` reads (at most every 0.1 s). Every job kind
+  checks it (IPOPT iterations, GA and NSGA-II generations, screening chunks,
+  study and comparison steps, sweep chunks, blocks of a time simulation), so
+  the task returns ``cancelled`` by itself, and its worker thread is free,
+  within the grace time; tested for the optimise, study, robust and pareto
+  kinds. Past the grace the future is cancelled and the job reported
+  cancelled, but Dask cannot kill a running task's thread. The longest
+  stretch without a check at the request limits is in a simulation of
+  ``SEATOPT_MAX_SIMULATE_SAMPLES`` (600,000) samples: 0.3-0.65 s measured
+  (its ISO 2631 metrics), inside the grace;
+* start-up: :class:`~service.dask_preload.Preload`, registered when the
+  client connects, imports the operations and loads the compiled kernels
+  on every worker, so a job's first check is not behind a cold import
+  (1.6 s measured);
 * results: the task returns the JSON result, which the manager persists as
   for a local worker; a worker that dies is reported ``died`` (Dask first
   re-runs the task on another worker, up to ``allowed-failures``).
@@ -223,9 +231,15 @@ class DaskExecutor:
 
     @property
     def client(self):
+        """The cluster's client, connected on first use; every worker (and each one
+        joining later) is readied by :class:`~service.dask_preload.Preload`."""
         with self._lock:
             if self._client is None:
-                self._client = connect(self.address)
+                from .dask_preload import Preload
+
+                client = connect(self.address)
+                client.register_plugin(Preload())
+                self._client = client
             return self._client
 
     def start(self, kind: str, request: dict[str, Any]) -> DaskHandle:
@@ -237,6 +251,7 @@ class DaskExecutor:
         return DaskHandle(client, fut, name, self.grace)
 
     def close(self) -> None:
+        """Close the client (the jobs' tasks it still holds are released)."""
         with self._lock:
             if self._client is not None:
                 self._client.close()

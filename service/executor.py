@@ -4,8 +4,9 @@
 :mod:`service.operations` (numpy, CasADi, pymoo) once, so a worker starts in
 milliseconds, computes with one BLAS thread, and can be stopped without harming
 anything else: a cancel first asks the computation to stop (its ``should_stop``
-returns True, checked by IPOPT's intermediate callback, between GA generations
-and between study steps), then terminates the process if it has not stopped
+returns True; every job kind checks it: IPOPT's intermediate callback, GA and
+NSGA-II generations, screening chunks, study and comparison steps, sweep chunks,
+the stages of a DOE and of a ride simulation), then terminates the process if it has not stopped
 within the grace time. Nothing is computed in the server's event loop or request
 threads; the caller bounds how many workers run at once.
 """
@@ -58,6 +59,9 @@ class Executor(Protocol):
 
     def start(self, kind: str, request: dict[str, Any]) -> Handle:
         """Start ``kind`` on its JSON ``request``."""
+
+    def close(self) -> None:
+        """Release what the executor holds (called when the job manager stops)."""
 
 
 def _die_with_parent() -> None:
@@ -228,6 +232,9 @@ class ProcessExecutor:
 
         cls.context()
         forkserver.ensure_running()
+
+    def close(self) -> None:
+        """Nothing to release: the forkserver exits with the server."""
 
     def start(self, kind: str, request: dict[str, Any]) -> Worker:
         ctx = self.context()

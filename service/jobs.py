@@ -283,6 +283,7 @@ class JobManager:
         for w in list(self._running.values()):
             w.kill()
         self._running.clear()
+        self.executor.close()
 
     @property
     def running(self) -> int:

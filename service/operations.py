@@ -338,16 +338,24 @@ def _finite(v: float) -> float | None:
     return float(v) if np.isfinite(v) else None
 
 
+def _check_stop(should_stop: StopCheck | None, message: str) -> None:
+    if should_stop is not None and should_stop():
+        raise optim.Cancelled(message)
+
+
 def doe_runs(req: DoeRequest) -> int:
     """Runs of the design a DOE request builds."""
     return int(_build(req).coded.shape[0])
 
 
-def doe(req: DoeRequest, progress: Progress | None = None) -> DoeResponse:
+def doe(
+    req: DoeRequest, progress: Progress | None = None, should_stop: StopCheck | None = None
+) -> DoeResponse:
     """Build a design (CCD, factorial, Box-Behnken, LHS), optionally evaluated on the model."""
     built = _build(req)
     y = reasons = violated = None
     if req.evaluate is not None:
+        _check_stop(should_stop, "the design of experiments was cancelled")
         preset, spec, base = _model(req.evaluate, "evaluate")
         with _fields(lambda _f: "factors"):
             vals, reasons = exp.evaluate_runs(built.space.names, built.actual, preset, spec, base)
@@ -874,7 +882,9 @@ def check_simulate(req: SimulateRequest, cfg: Settings) -> None:
         )
 
 
-def simulate(req: SimulateRequest, progress: Progress | None = None) -> SimulateResponse:
+def simulate(
+    req: SimulateRequest, progress: Progress | None = None, should_stop: StopCheck | None = None
+) -> SimulateResponse:
     """Head acceleration on a generated ISO 8608 road or over a half-sine bump."""
     params = _resolve(req.preset, req.design)
     T = req.daily_duration_h * 3600
@@ -902,9 +912,11 @@ def simulate(req: SimulateRequest, progress: Progress | None = None) -> Simulate
                 seed=req.seed,
                 kind=req.weighting,
                 daily_duration=T,
+                should_stop=should_stop,
             )
             t, z, acc = sim.time, sim.road.height[sim.start :], sim.head_acceleration
             metrics = sim.metrics
+            _check_stop(should_stop, "the ride simulation was cancelled")
             psd = _ride(
                 ride_comfort(
                     params,
@@ -918,7 +930,8 @@ def simulate(req: SimulateRequest, progress: Progress | None = None) -> Simulate
             t, z = half_sine_bump(
                 req.bump_height, req.bump_length, req.road.speed, req.duration, dt
             )
-            acc = simulate_time(params, z, dt).head_acceleration()
+            acc = simulate_time(params, z, dt, should_stop=should_stop).head_acceleration()
+            _check_stop(should_stop, "the ride simulation was cancelled")
             metrics = comfort_metrics(acc, req.sample_rate, kind=req.weighting, daily_duration=T)
     if progress:
         progress(1)
@@ -980,7 +993,9 @@ def check_robust(req: RobustRequest | ParetoRequest, cfg: Settings) -> None:
     req.to_domain()
 
 
-def robust(req: RobustRequest, progress: Progress | None = None) -> RobustResponse:
+def robust(
+    req: RobustRequest, progress: Progress | None = None, should_stop: StopCheck | None = None
+) -> RobustResponse:
     """Nominal and robust optima for a population of occupants on a road mix, each
     evaluated for every occupant and scenario."""
     from optim.robust_study import compare_robust
@@ -996,13 +1011,16 @@ def robust(req: RobustRequest, progress: Progress | None = None) -> RobustRespon
         ga_pop_size=req.ga_pop_size,
         ga_generations=req.ga_generations,
         time_limit=float(req.time_limit_s),
+        should_stop=should_stop,
     )
     if progress:
         progress(1)
     return RobustResponse(**_jsonable(c.as_dict()))
 
 
-def pareto(req: ParetoRequest, progress: Progress | None = None) -> ParetoResponse:
+def pareto(
+    req: ParetoRequest, progress: Progress | None = None, should_stop: StopCheck | None = None
+) -> ParetoResponse:
     """The comfort-travel Pareto front by the epsilon-constraint NLP and by NSGA-II."""
     from optim.pareto import compare_fronts
 
@@ -1016,6 +1034,7 @@ def pareto(req: ParetoRequest, progress: Progress | None = None) -> ParetoRespon
         pop_size=req.pop_size,
         generations=req.generations,
         time_limit=float(req.time_limit_s) / 2,
+        should_stop=should_stop,
     )
     if progress:
         progress(1)
@@ -1156,15 +1175,15 @@ def run(
     elif kind == "study":
         out = study(req, progress, should_stop)
     elif kind == "doe":
-        out = doe(req, progress)
+        out = doe(req, progress, should_stop)
     elif kind == "robust":
-        out = robust(req, progress)
+        out = robust(req, progress, should_stop)
     elif kind == "pareto":
-        out = pareto(req, progress)
+        out = pareto(req, progress, should_stop)
     elif kind == "sweep":
         out = sweep(req, progress, should_stop)
     else:
-        out = simulate(req, progress)
+        out = simulate(req, progress, should_stop)
     return out.model_dump(mode="json")
 
 

@@ -225,19 +225,24 @@ def test_sweep_job_on_dask_matches_the_local_job(dask_jobs, cluster, tmp_path):
     assert j["result"]["objective"] == "a8_m_s2" and j["result"]["rows"] == 24 * 10 * 3
 
 
-def test_cancel_a_running_dask_job_stops_it_cooperatively(dask_jobs):
-    long_ga = {"method": "ga", "pop_size": 40, "generations": 1000, "seed": 1}
-    r = dask_jobs.post("/v1/jobs", json={"kind": "optimise", "request": long_ga})
+@pytest.mark.parametrize("kind", ["optimise", "robust", "pareto", "study"])
+def test_cancel_a_running_dask_job_stops_it_cooperatively(dask_jobs, kind):
+    from test_service_jobs import LONG_JOBS
+
+    r = dask_jobs.post("/v1/jobs", json={"kind": kind, "request": LONG_JOBS[kind]})
     job = r.json()
-    wait(dask_jobs, job["id"], lambda j: j["status"] == "running" and j["progress"]["done"] >= 1)
+    wait(dask_jobs, job["id"], lambda j: j["status"] == "running")
+    time.sleep(0.5)  # inside the computation
     r = dask_jobs.delete(f"/v1/jobs/{job['id']}")
     assert r.status_code == 200, r.text
     j = r.json()
     assert j["status"] == "cancelled" and j["result"] is None
-    # stopped by itself within the grace time (1 s), not abandoned
-    assert j["message"] == "cancelled: the computation stopped cooperatively"
-    assert 1 <= j["progress"]["done"] < 1000
+    # stopped by itself within the grace time (1 s): the Dask task returned, so its
+    # worker thread is free (Dask could not have killed it)
+    assert j["message"] == "cancelled: the computation stopped cooperatively", j
     assert dask_jobs.app.state.jobs.running == 0
+    if kind == "optimise":
+        assert j["progress"]["done"] < 1000
 
 
 def test_a_failing_dask_job_reports_problem_details(dask_jobs):
@@ -270,3 +275,23 @@ def test_seatopt_sweep_cli_on_a_scheduler_writes_the_local_table(cluster, tmp_pa
     remote = json.loads(capsys.readouterr().out)
     assert local["rows"] == remote["rows"] == 16 * 4 * 3 and remote["chunks"] == 4
     same_table(read(local["path"]), read(remote["path"]))
+
+
+def test_the_app_closes_its_dask_client_when_it_stops(cluster, tmp_path):
+    from test_service_jobs import DOE
+
+    app = create_app(
+        Settings(
+            job_db=str(tmp_path / "j.sqlite3"), workers=1, dask_scheduler=cluster.scheduler_address
+        )
+    )
+    with TestClient(app) as c:
+        r = c.post("/v1/jobs", json={"kind": "doe", "request": DOE})
+        assert wait(c, r.json()["id"], lambda j: j["status"] == "succeeded")
+        executor = app.state.jobs.executor
+        client = executor._client
+        assert client is not None and client.status == "running"
+        # the preload plugin readied both workers of the cluster
+        plugins = client.run(lambda dask_worker: sorted(dask_worker.plugins))
+        assert all("seatopt-preload" in p for p in plugins.values()), plugins
+    assert executor._client is None and client.status == "closed"

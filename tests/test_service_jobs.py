@@ -94,6 +94,28 @@ def test_cancel_a_running_job_stops_it_and_frees_the_worker(client):
     assert r.status_code == 409 and r.headers["content-type"] == "application/problem+json"
 
 
+#: Jobs of every long kind, each far longer than the test (tens of seconds to
+#: minutes); cancelled once running, each must stop by itself within the 1 s grace.
+LONG_JOBS = {
+    "optimise": LONG_GA,
+    "robust": {"starts": 16, "basins": 16, "ga_pop_size": 200, "ga_generations": 200},
+    "pareto": {"front_points": 16, "pop_size": 200, "generations": 200},
+    "study": {"starts": 8},
+}
+
+
+@pytest.mark.parametrize("kind", sorted(LONG_JOBS))
+def test_every_long_kind_stops_cooperatively_when_cancelled(client, kind):
+    job = submit(client, kind, LONG_JOBS[kind])
+    wait(client, job["id"], lambda j: j["status"] == "running")
+    time.sleep(0.5)  # inside the computation, past the worker's start-up
+    j = client.delete(f"/v1/jobs/{job['id']}").json()
+    assert j["status"] == "cancelled", j
+    # not terminated after the grace time: the computation saw the cancel
+    assert j["message"] == "cancelled: the computation stopped cooperatively", j
+    assert client.app.state.jobs.running == 0
+
+
 def test_cancel_a_queued_job(client):
     running = submit(client, "optimise", LONG_GA)
     queued = submit(client, "doe", DOE)
