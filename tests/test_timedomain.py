@@ -51,17 +51,22 @@ def test_series_time_model_needs_interface_damping(run1_params):
 
 @pytest.mark.parametrize("preset", ["literature", "study-calibrated"])
 @pytest.mark.parametrize("method", ["foh", "zoh"])
-def test_modal_propagation_is_dlsims_recursion(preset, method, monkeypatch):
+@pytest.mark.parametrize("signal", ["road", "bump"])
+def test_modal_propagation_is_dlsims_recursion(preset, method, signal, monkeypatch):
     """The modal path (diagonalised Ad, one lfilter per mode, blocks with carried
-    state) reproduces scipy's dlsim sample by sample; the block size is shrunk
-    so the record spans several blocks."""
+    state, the subnormal guard) reproduces scipy's dlsim sample by sample; the
+    block size is shrunk so the record spans several blocks, and the bump's
+    response decays for 11 s towards zero (where the guard acts)."""
     import optim
     from optim import timedomain as td
     from optim.road import road_profile
 
     params = optim.resolve_parameters(preset)
     dt = 1 / 400
-    road = road_profile("C", speed=20.0, duration=12.0, sample_rate=400, seed=3).height
+    if signal == "road":
+        road = road_profile("C", speed=20.0, duration=12.0, sample_rate=400, seed=3).height
+    else:
+        _, road = half_sine_bump(0.05, 0.5, 10.0, 12.0, dt, start=0.2)
     monkeypatch.setattr(td, "_BLOCK", 1000)  # 4,800 samples: 5 blocks
     modal = simulate(params, road, dt, method=method)
     monkeypatch.setattr(td, "_MAX_MODAL_CONDITION", 0.0)  # forces scipy's dlsim
