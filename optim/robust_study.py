@@ -258,12 +258,22 @@ def compare_robust(
 
     rp = problem
     nom_rp = dataclasses.replace(rp, population=rp.population.nominal(rp.base.preset))
-    settings = dict(starts=starts, basins=basins, screening=screening, seed=seed)
-    nominal = RobustNLP(nom_rp).solve(**settings, time_limit=remaining(), should_stop=should_stop)
+
+    def solve(p: RobustProblem) -> SolveResult:
+        return RobustNLP(p).solve(
+            starts=starts,
+            basins=basins,
+            screening=screening,
+            seed=seed,
+            time_limit=remaining(),
+            should_stop=should_stop,
+        )
+
+    nominal = solve(nom_rp)
     check(nominal)
     if progress:
         progress(1)
-    robust = RobustNLP(rp).solve(**settings, time_limit=remaining(), should_stop=should_stop)
+    robust = solve(rp)
     check(robust)
     if progress:
         progress(2)
