@@ -29,7 +29,10 @@ from .schemas import (
     DesignIn,
     DesignVariable,
     DofName,
+    Int,
+    Num,
     OptimiseResponse,
+    Seed,
     _JobIn,
 )
 
@@ -59,8 +62,8 @@ MAX_OCCUPANTS = 20
 #: Largest scenario mix.
 MAX_SCENARIOS = 12
 
-BodyMass = Annotated[float, Field(ge=_LOW, le=_HIGH, description="Body mass, kg.")]
-Weight = Annotated[float, Field(ge=0, le=1, description="Weight, >= 0.")]
+BodyMass = Annotated[float, Field(strict=True, ge=_LOW, le=_HIGH, description="Body mass, kg.")]
+Weight = Annotated[float, Field(strict=True, ge=0, le=1, description="Weight, >= 0.")]
 
 
 class PopulationIn(BaseModel):
@@ -81,7 +84,7 @@ class PopulationIn(BaseModel):
         max_length=MAX_OCCUPANTS,
         description="Expectation weights of the explicit occupants, >= 0, summing to 1.",
     )
-    quadrature_points: int = Field(
+    quadrature_points: Int = Field(
         8, ge=1, le=MAX_OCCUPANTS - 2, description="Gauss nodes of the body-mass law."
     )
     extremes: bool = Field(
@@ -91,8 +94,8 @@ class PopulationIn(BaseModel):
     mass_range: tuple[BodyMass, BodyMass] = Field(
         (_LOW, _HIGH), description="Truncation of the body-mass law, kg."
     )
-    male_fraction: float = Field(0.5, ge=0, le=1, description="Share of men.")
-    seat_fraction: float = Field(
+    male_fraction: Num = Field(0.5, ge=0, le=1, description="Share of men.")
+    seat_fraction: Num = Field(
         0.75, gt=0, le=1, description="Fraction of body mass on the seat pan."
     )
 
@@ -136,8 +139,8 @@ class ScenarioIn(BaseModel):
     road_class: Literal["A", "B", "C", "D", "E", "F", "G", "H"] = Field(
         description="ISO 8608 class."
     )
-    speed: float = Field(ge=0.1, le=60, description="Vehicle speed, m/s.")
-    daily_duration_h: float = Field(8.0, gt=0, le=24, description="Daily exposure, h.")
+    speed: Num = Field(ge=0.1, le=60, description="Vehicle speed, m/s.")
+    daily_duration_h: Num = Field(8.0, gt=0, le=24, description="Daily exposure, h.")
     weight: Weight
 
 
@@ -145,16 +148,16 @@ class TravelIn(BaseModel):
     """Dynamic travel limits (optim.robust.TravelSettings)."""
 
     model_config = _STRICT
-    suspension_stroke: float = Field(
+    suspension_stroke: Num = Field(
         0.03,
         gt=0,
         le=1,
         description="Suspension dynamic stroke, m; sigmas x r.m.s. travel within half of it.",
     )
-    cushion_stroke: float = Field(
+    cushion_stroke: Num = Field(
         0.025, gt=0, le=1, description="Cushion dynamic compression range, m."
     )
-    sigmas: float = Field(3.0, gt=0, le=10, description="Multiple of the r.m.s.")
+    sigmas: Num = Field(3.0, gt=0, le=10, description="Multiple of the r.m.s.")
 
 
 class RobustObjectiveIn(BaseModel):
@@ -164,11 +167,11 @@ class RobustObjectiveIn(BaseModel):
     kind: Literal["at_frequency", "band_peak", "weighted_rms", "vdv", "a8"] = Field(
         "a8", description="A(8) (m/s^2) by default; any objective kind of /v1/optimise."
     )
-    frequency_hz: float = Field(4.0, gt=0, le=1000, description="Frequency, Hz.")
-    band_hz: tuple[float, float] = Field((0.5, 20.0), description="Band, Hz.")
+    frequency_hz: Num = Field(4.0, gt=0, le=1000, description="Frequency, Hz.")
+    band_hz: tuple[Num, Num] = Field((0.5, 20.0), description="Band, Hz.")
     dof: DofName = Field("head", description="Degree of freedom.")
     reference: Literal["road", "floor"] = Field("road", description="Reference motion.")
-    grid_points: int = Field(200, ge=10, le=2000, description="Grid points.")
+    grid_points: Int = Field(200, ge=10, le=2000, description="Grid points.")
     weighting: Literal["Wk", "Wd", "Wb"] = Field("Wk", description="ISO 2631-1 weighting.")
 
 
@@ -195,19 +198,19 @@ class RobustProblemIn(BaseModel):
     )
     travel: TravelIn = Field(default_factory=TravelIn, description="Travel limits.")
     free: list[DesignVariable] | None = Field(None, description="Variables to optimise.")
-    bounds: dict[DesignVariable, tuple[float, float]] = Field(
+    bounds: dict[DesignVariable, tuple[Num, Num]] = Field(
         default_factory=dict, description="(low, high) per free variable, SI."
     )
     fixed: DesignIn | None = Field(None, description="Values of the variables not free.")
     constraints: ConstraintsIn = Field(
         default_factory=ConstraintsIn, description="Design constraint settings."
     )
-    seed: int = Field(0, ge=0, description="Seed.")
-    screening: int = Field(
+    seed: Seed = Field(0, description="Seed.")
+    screening: Int = Field(
         ROBUST_SCREENING, ge=0, le=4096, description="Designs screened by the global phase."
     )
-    basins: int = Field(3, ge=0, le=16, description="Screened starts.")
-    time_limit_s: float = Field(
+    basins: Int = Field(3, ge=0, le=16, description="Screened starts.")
+    time_limit_s: Num = Field(
         60.0,
         gt=0,
         description="Wall-time budget of the request, s "
@@ -263,22 +266,22 @@ class RobustProblemIn(BaseModel):
 class RobustRequest(RobustProblemIn):
     """The nominal and the robust optimum compared on every occupant and scenario."""
 
-    starts: int = Field(2, ge=0, le=16, description="Hypercube starts of each NLP.")
+    starts: Int = Field(2, ge=0, le=16, description="Hypercube starts of each NLP.")
     ga: bool = Field(False, description="Also run the GA baseline on the robust problem.")
     taguchi: bool = Field(False, description="Also run the crossed-array Taguchi experiment.")
-    ga_pop_size: int = Field(40, ge=4, le=200, description="GA population.")
-    ga_generations: int = Field(40, ge=1, le=200, description="GA generations.")
+    ga_pop_size: Int = Field(40, ge=4, le=200, description="GA population.")
+    ga_generations: Int = Field(40, ge=1, le=200, description="GA generations.")
 
 
 class ParetoRequest(RobustProblemIn):
     """The comfort-travel front by the epsilon-constraint NLP and by NSGA-II."""
 
-    front_points: int = Field(8, ge=1, le=16, description="Travel limits of the sweep.")
-    min_ratio: float = Field(
+    front_points: Int = Field(8, ge=1, le=16, description="Travel limits of the sweep.")
+    min_ratio: Num = Field(
         0.02, gt=0, lt=1, description="Smallest limit over the unconstrained optimum's travel."
     )
-    pop_size: int = Field(40, ge=4, le=200, description="NSGA-II population.")
-    generations: int = Field(40, ge=1, le=200, description="NSGA-II generations.")
+    pop_size: Int = Field(40, ge=4, le=200, description="NSGA-II population.")
+    generations: Int = Field(40, ge=1, le=200, description="NSGA-II generations.")
 
 
 class AssessmentOut(BaseModel):

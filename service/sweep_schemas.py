@@ -10,7 +10,7 @@ from pydantic import BaseModel, ConfigDict, Field
 from optim.sweep import Sampler
 
 from .robust_schemas import RobustProblemIn
-from .schemas import _JobIn
+from .schemas import Int, _JobIn
 
 __all__ = ["MAX_SWEEP_ROWS", "SweepJobIn", "SweepRequest", "SweepResponse"]
 
@@ -25,9 +25,9 @@ class SweepRequest(RobustProblemIn):
     ``screening``, ``basins``, ``time_limit_s`` are not used)."""
 
     sampler: Sampler = Field("lhs", description="Sampler of the design space.")
-    designs: int = Field(64, ge=2, le=65_536, description="Runs of lhs and sobol.")
-    levels: int = Field(3, ge=2, le=3, description="Levels per variable of factorial.")
-    chunk_size: int = Field(256, ge=1, le=65_536, description="Designs per chunk.")
+    designs: Int = Field(64, ge=2, le=65_536, description="Runs of lhs and sobol.")
+    levels: Int = Field(3, ge=2, le=3, description="Levels per variable of factorial.")
+    chunk_size: Int = Field(256, ge=1, le=65_536, description="Designs per chunk.")
 
 
 class SweepResponse(BaseModel):
@@ -36,7 +36,7 @@ class SweepResponse(BaseModel):
     model_config = ConfigDict(allow_inf_nan=False)
 
     rows: int = Field(description="Rows of the table.")
-    designs: int = Field(description="Designs sampled.")
+    designs: Int = Field(description="Designs sampled.")
     chunks: int = Field(description="Chunks evaluated.")
     feasible: int = Field(description="Rows whose design meets every constraint.")
     objective: str = Field(description="Name (and unit) of the objective column.")

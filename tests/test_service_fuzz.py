@@ -7,7 +7,7 @@ express (problem type `domain` or `not-finite`).
 
 The robust-design operations (tag ``robust``: each request runs several solves)
 are fuzzed separately, on an app whose robust budget is 1 s, with fewer examples
-and only the server-error check, so the suite stays fast."""
+(the same checks), so the suite stays fast."""
 
 import tempfile
 from pathlib import Path
@@ -85,5 +85,5 @@ def test_api_conforms_to_its_spec(case):
 
 @robust_schema.parametrize()
 @settings(max_examples=8, deadline=None, suppress_health_check=list(HealthCheck), derandomize=True)
-def test_robust_operations_no_server_error(case):
-    case.call_and_validate(checks=[not_a_server_error])
+def test_robust_operations_conform_to_the_spec(case):
+    case.call_and_validate(checks=CHECKS)

@@ -53,6 +53,15 @@ def test_pareto_small_run(client):
         ({"scenarios": [{"road_class": "Q", "speed": 15, "weight": 1}]}, "scenarios.0.road_class"),
         ({"measure": "median"}, "measure"),
         ({"time_limit_s": 1000}, "time_limit_s"),
+        # strict numbers, as in the rest of the API: no booleans, no numeric strings
+        ({"basins": True}, "basins"),
+        ({"screening": 64.5}, "screening"),
+        (
+            {"population": {"body_masses": [True, 80], "weights": [0.5, 0.5]}},
+            "population.body_masses.0",
+        ),
+        ({"scenarios": [{"road_class": "C", "speed": "15", "weight": 1}]}, "scenarios.0.speed"),
+        ({"seed": 2**40}, "seed"),
     ],
 )
 def test_bad_requests_are_422_naming_the_field(client, body, field):
