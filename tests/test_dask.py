@@ -5,6 +5,7 @@ Deadlines are generous polling limits, not timings."""
 
 from __future__ import annotations
 
+import contextlib
 import os
 import signal
 import socket
@@ -92,10 +93,10 @@ def _spawn(*args: str) -> subprocess.Popen:
     )
 
 
-@pytest.fixture(scope="module")
-def processes():
-    """A scheduler and two single-threaded workers, each a process of its own (no
-    nanny: a killed worker stays dead)."""
+@contextlib.contextmanager
+def _processes(n_workers: int = 2):
+    """A scheduler and ``n_workers`` single-threaded workers, each a process of its
+    own (no nanny: a killed worker stays dead)."""
     if not DASK.exists():
         pytest.skip(f"no dask command next to {sys.executable}")
     port = _free_port()
@@ -114,7 +115,7 @@ def processes():
             "--name",
             f"w{i}",
         )
-        for i in range(2)
+        for i in range(n_workers)
     ]
     try:
         yield addr, workers
@@ -128,6 +129,12 @@ def processes():
             except subprocess.TimeoutExpired:
                 p.kill()
                 p.wait(5)
+
+
+@pytest.fixture(scope="module")
+def processes():
+    with _processes() as running:
+        yield running
 
 
 def test_a_worker_killed_mid_sweep_loses_no_chunk(rp, processes, tmp_path):
@@ -295,3 +302,31 @@ def test_the_app_closes_its_dask_client_when_it_stops(cluster, tmp_path):
         plugins = client.run(lambda dask_worker: sorted(dask_worker.plugins))
         assert all("seatopt-preload" in p for p in plugins.values()), plugins
     assert executor._client is None and client.status == "closed"
+
+
+def test_a_job_whose_dask_worker_is_killed_completes_on_another(tmp_path):
+    """SIGKILL the worker computing a job: Dask re-runs the task on the other
+    worker, the job succeeds with the seeded result, nothing is lost."""
+    request = {"method": "ga", "pop_size": 40, "generations": 400, "seed": 3}
+    with _processes() as (addr, workers), distributed.Client(addr, set_as_default=False) as obs:
+        obs.wait_for_workers(2, timeout=60)
+        pids = obs.run(os.getpid)
+        app = create_app(
+            Settings(job_db=str(tmp_path / "j.sqlite3"), workers=1, dask_scheduler=addr)
+        )
+        with TestClient(app) as c:
+            job = c.post("/v1/jobs", json={"kind": "optimise", "request": request}).json()
+            wait(c, job["id"], lambda j: j["progress"]["done"] >= 5)
+            busy = [a for a, keys in obs.processing().items() if keys]
+            assert len(busy) == 1, obs.processing()
+            os.kill(pids[busy[0]], signal.SIGKILL)
+            j = wait(c, job["id"], lambda j: j["status"] not in ("queued", "running"), polls=3000)
+            assert len(obs.scheduler_info()["workers"]) == 1  # it did die
+    assert j["status"] == "succeeded", j
+    assert j["progress"]["done"] == 400
+    # the re-run is the seeded computation: the same optimum as in this process
+    from service import operations
+
+    local = operations.run("optimise", request)
+    assert j["result"]["objective"] == local["objective"]
+    assert j["result"]["design"] == local["design"]
