@@ -2,29 +2,38 @@
 # PostgreSQL job store. One image (the repository's Dockerfile with the [dask]
 # extra) runs the API, the scheduler and the workers.
 #
-#   docker compose -f docker/compose.yaml up -d --build --scale worker=4
+#   docker compose -p seatopt -f docker/compose.yaml up -d --build --scale worker=4
 #   curl -s localhost:8000/health
 #
+# Written for both Compose v2 (`docker compose`) and Compose v1 1.29 (`docker-compose`,
+# Debian bookworm's package): no top-level `name:` (v1 rejects it), hence `-p seatopt`.
+# docker/compose-smoke.sh runs it with v1 1.29.2 against Docker 20.10 (v2 was not
+# available there). Elsewhere than Docker Hub: SEATOPT_BASE (the Dockerfile's BASE)
+# and SEATOPT_POSTGRES_IMAGE (an image that takes postgres:16's environment and has
+# pg_isready, e.g. docker/postgres) replace the two public images.
+#
 # Workers on other machines join with the same image:
-#   docker run -d --restart unless-stopped seatopt:dask dask worker tcp://SCHEDULER_HOST:8786 --nthreads 1 --no-nanny
+#   docker run -d --restart unless-stopped --no-healthcheck -e NUMBA_NUM_THREADS=1 -e OPENBLAS_NUM_THREADS=1 \
+#     seatopt:dask dask worker tcp://SCHEDULER_HOST:8786 --nthreads 1 --no-nanny
 # (each worker needs the same seatopt version as the API). Several API replicas can
 # share the job store and the cluster: run more `api` services with other ports.
-name: seatopt
 services:
   db:
-    image: postgres:16
+    image: ${SEATOPT_POSTGRES_IMAGE:-postgres:16}
     environment:
       POSTGRES_USER: seatopt
       POSTGRES_PASSWORD: seatopt
       POSTGRES_DB: seatopt
     volumes: [pgdata:/var/lib/postgresql/data]
     healthcheck:
-      test: ["CMD", "pg_isready", "-U", "seatopt"]
+      # over TCP: the image's first-start server (creating the database) listens on
+      # its socket only, so a socket check could pass before the API can connect
+      test: ["CMD", "pg_isready", "-h", "127.0.0.1", "-U", "seatopt", "-d", "seatopt"]
       interval: 5s
       retries: 20
   scheduler:
     image: seatopt:dask
-    build: {context: .., args: {EXTRAS: "[dask]"}}
+    build: {context: .., args: {EXTRAS: "[dask]", BASE: "${SEATOPT_BASE:-python:3.11-slim}"}}
     command: ["dask", "scheduler", "--host", "0.0.0.0", "--port", "8786", "--no-dashboard"]
     ports: ["8786:8786"]
     healthcheck:
@@ -35,12 +44,15 @@ services:
     image: seatopt:dask
     # one thread per worker process: the processes are the parallelism. No nanny:
     # it would set MALLOC_TRIM_THRESHOLD_=65536, measured 1.5x slower per chunk;
-    # Docker restarts a dead worker instead.
+    # Docker restarts a dead worker instead. One numba (and BLAS) thread each: numba's
+    # parallel kernel otherwise starts a thread per core in every worker process.
     command: ["dask", "worker", "tcp://scheduler:8786", "--nthreads", "1", "--no-nanny", "--no-dashboard"]
     restart: unless-stopped
-    environment: {OPENBLAS_NUM_THREADS: "1", OMP_NUM_THREADS: "1"}
+    environment: {NUMBA_NUM_THREADS: "1", OPENBLAS_NUM_THREADS: "1", OMP_NUM_THREADS: "1"}
+    # the image's HEALTHCHECK probes the API's /health, which a worker does not serve
+    healthcheck: {disable: true}
     depends_on: {scheduler: {condition: service_healthy}}
-    deploy: {replicas: 2}
+    deploy: {replicas: 2}  # Compose v1 1.29 honours it too (2 workers started)
   api:
     image: seatopt:dask
     environment:
