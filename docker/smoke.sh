@@ -19,7 +19,7 @@ WORK=$(mktemp -d /tmp/seatopt-smoke.XXXXXX)
 . docker/lib.sh
 
 cleanup() {
-    docker rm -f "$NAME" >/dev/null 2>&1 || true
+    docker rm -f -v "$NAME" >/dev/null 2>&1 || true
     [ -n "${KEEP_IMAGE:-}" ] || docker rmi -f "$IMAGE" >/dev/null 2>&1 || true
     stop_dockerd
     rm -rf "$WORK"
@@ -67,6 +67,6 @@ curl -fsS "$URL$LOCATION" | python3 -c "import json,sys; j=json.load(sys.stdin);
 [ "$STATUS" = succeeded ] || { docker logs "$NAME"; exit 1; }
 step "job (optimise nlp, 2 starts) succeeded"
 
-docker rm -f "$NAME" >/dev/null
+docker rm -f -v "$NAME" >/dev/null
 step "docker rm"
 echo "smoke test passed"
