@@ -11,12 +11,13 @@ travel) swept over a seeded Latin hypercube of ``--designs`` designs in chunks o
   numba thread each, glibc's default allocator settings), warmed up first (each
   worker imports seatopt and loads the compiled kernels before the timed run).
 
-Prints each executor's best wall time of ``--repeat`` runs (and every run) and
+The three run in turn, ``--repeat`` times (both clusters stay up, idle while the
+others run). Prints each executor's best wall time (and every run) and
 rows (design x occupant x scenario) per second, the speed-up from 1 to 2
 workers (goal >= 1.8 on a 2-core machine), and checks the three tables are
 identical bit for bit. Exits non-zero if they are not.
 
-Run: ``python bench/sweep.py [--designs 16384] [--chunk-size 128] [--repeat 3]``.
+Run: ``python bench/sweep.py [--designs 16384] [--chunk-size 128] [--repeat 5]``.
 """
 
 from __future__ import annotations
@@ -40,7 +41,7 @@ def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--designs", type=int, default=16384)
     ap.add_argument("--chunk-size", type=int, default=128)
-    ap.add_argument("--repeat", type=int, default=3, help="timed runs per executor (best kept)")
+    ap.add_argument("--repeat", type=int, default=5, help="timed runs per executor (best kept)")
     args = ap.parse_args()
     for var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
         os.environ.setdefault(var, "1")  # inherited by the workers
@@ -69,33 +70,37 @@ def main() -> int:
     warm = U[: 2 * args.chunk_size]
     sweep(rp, warm, chunk_size=args.chunk_size)  # compile / load kernels here too
 
-    results, times = {}, {}
+    results: dict = {}
+    times: dict[str, list[float]] = {"local": [], "dask-1": [], "dask-2": []}
 
-    def timed(name, **kw):
-        runs = []
-        for _ in range(args.repeat):
-            t = time.perf_counter()
-            results[name] = sweep(rp, U, chunk_size=args.chunk_size, **kw)
-            runs.append(time.perf_counter() - t)
-        times[name] = runs
+    def cluster(n):
+        return LocalCluster(
+            n_workers=n,
+            threads_per_worker=1,
+            processes=True,
+            host="127.0.0.1",
+            dashboard_address=None,
+            worker_dashboard_address=None,
+        )
 
-    timed("local")
-    for n in (1, 2):
-        with (
-            LocalCluster(
-                n_workers=n,
-                threads_per_worker=1,
-                processes=True,
-                host="127.0.0.1",
-                dashboard_address=None,
-                worker_dashboard_address=None,
-            ) as cluster,
-            Client(cluster, set_as_default=False) as client,
-        ):
-            # every worker imports seatopt and runs a chunk before the timed run
+    with (
+        cluster(1) as c1,
+        cluster(2) as c2,
+        Client(c1, set_as_default=False) as one,
+        Client(c2, set_as_default=False) as two,
+    ):
+        executors = {"local": "local", "dask-1": one, "dask-2": two}
+        for n, client in ((1, one), (2, two)):
+            # every worker imports seatopt and runs a chunk before the timed runs
             client.run(lambda: __import__("optim.sweep"))
             sweep(rp, warm, chunk_size=max(1, len(warm) // (2 * n)), executor=client)
-            timed(f"dask-{n}", executor=client)
+        # Interleaved (local, 1 worker, 2 workers, then again), so that a slow spell
+        # of a shared machine does not fall on one executor's runs only.
+        for _ in range(args.repeat):
+            for name, executor in executors.items():
+                t = time.perf_counter()
+                results[name] = sweep(rp, U, chunk_size=args.chunk_size, executor=executor)
+                times[name].append(time.perf_counter() - t)
 
     rows = results["local"].rows
     print(

@@ -53,6 +53,8 @@ __all__ = [
     "SAMPLERS",
     "Sampler",
     "SweepResult",
+    "chunk_rows",
+    "chunk_values",
     "objective_column",
     "sample_design",
     "sweep",
@@ -171,8 +173,59 @@ def sample_design(
     return (np.asarray(coded, dtype=float) + 1.0) / 2.0
 
 
+def chunk_values(problem: RobustProblem, U: np.ndarray) -> dict[str, np.ndarray]:
+    """What a chunk computes (the unit of work of a Dask task): the responses of
+    its designs, without the columns that :func:`sweep_chunk` derives from the
+    designs and the indices.
+
+    Returns
+    -------
+    dict
+        ``J`` objective, shape (n, occupants, scenarios); ``travel`` (suspension,
+        cushion), m, shape (n, occupants, scenarios, 2); ``feasible``, bool,
+        shape (n, occupants, scenarios).
+    """
+    U = np.atleast_2d(np.asarray(U, dtype=float))
+    n = U.shape[0]
+    shape = (n, len(problem.problems), len(problem.scenarios))
+    r = problem.responses(U)
+    ok = np.broadcast_to(r["ok"][:, :, None], shape)
+    with np.errstate(invalid="ignore"):
+        shared_ok = np.asarray(np.all(r["shared"] <= 0, axis=2))[:, :, None]
+        travel_ok = np.asarray(problem.travel_constraints(r["travel"]) <= 0).all(axis=3)
+    return {"J": r["J"], "travel": r["travel"], "feasible": ok & shared_ok & travel_ok}
+
+
+def chunk_rows(
+    problem: RobustProblem, U: np.ndarray, values: dict[str, np.ndarray], start: int, chunk: int
+) -> dict[str, Any]:
+    """The rows of a chunk from its designs and :func:`chunk_values`."""
+    U = np.atleast_2d(np.asarray(U, dtype=float))
+    n = U.shape[0]
+    O, S = len(problem.problems), len(problem.scenarios)
+    X, _, _, _ = problem.base.arrays(U)
+    masses = np.array(problem.population.body_masses, dtype=float)
+    scen = problem.scenarios.scenarios
+    d_idx, o_idx, s_idx = (a.ravel() for a in np.indices((n, O, S)))
+    out: dict[str, Any] = {
+        "design": (start + d_idx).astype(np.int64),
+        "occupant": o_idx.astype(np.int32),
+        "scenario": s_idx.astype(np.int32),
+        "chunk": np.full(d_idx.size, chunk, dtype=np.int32),
+    }
+    for v in DESIGN_VARIABLES:
+        out[_DESIGN_UNITS[v]] = np.asarray(X[v], dtype=float)[d_idx]
+    out["body_mass_kg"] = masses[o_idx]
+    out["speed_m_s"] = np.array([s.speed for s in scen], dtype=float)[s_idx]
+    out[objective_column(problem.base.objective.kind)] = values["J"].ravel()
+    out["suspension_travel_m"] = values["travel"][..., 0].ravel()
+    out["cushion_travel_m"] = values["travel"][..., 1].ravel()
+    out["feasible"] = np.asarray(values["feasible"]).ravel()
+    return out
+
+
 def sweep_chunk(problem: RobustProblem, U: np.ndarray, start: int, chunk: int) -> dict[str, Any]:
-    """The rows of one chunk of designs (a pure function: the unit of work).
+    """The rows of one chunk of designs (a pure function).
 
     Parameters
     ----------
@@ -189,37 +242,12 @@ def sweep_chunk(problem: RobustProblem, U: np.ndarray, start: int, chunk: int) -
     dict column name -> ndarray, shape (n * occupants * scenarios,)
         Rows ordered by design, then occupant, then scenario; every column of
         :func:`sweep_columns` but the text column ``road_class`` (added by
-        :func:`with_labels`, so a Dask task returns numbers only).
+        :func:`with_labels`). On Dask a task computes :func:`chunk_values` only
+        and the client builds the rows (:func:`chunk_rows`): the design
+        columns, repeated for every occupant and scenario, are most of a row's
+        bytes and need not cross the network.
     """
-    U = np.atleast_2d(np.asarray(U, dtype=float))
-    n = U.shape[0]
-    O, S = len(problem.problems), len(problem.scenarios)
-    r = problem.responses(U)
-    X, _, _, _ = problem.base.arrays(U)
-    shape = (n, O, S)
-    ok = np.broadcast_to(r["ok"][:, :, None], shape)
-    with np.errstate(invalid="ignore"):
-        shared_ok = np.asarray(np.all(r["shared"] <= 0, axis=2))[:, :, None]
-        travel_ok = np.asarray(problem.travel_constraints(r["travel"]) <= 0).all(axis=3)
-    feasible = ok & shared_ok & travel_ok
-    masses = np.array(problem.population.body_masses, dtype=float)
-    scen = problem.scenarios.scenarios
-    d_idx, o_idx, s_idx = (a.ravel() for a in np.indices(shape))
-    out: dict[str, Any] = {
-        "design": (start + d_idx).astype(np.int64),
-        "occupant": o_idx.astype(np.int32),
-        "scenario": s_idx.astype(np.int32),
-        "chunk": np.full(d_idx.size, chunk, dtype=np.int32),
-    }
-    for v in DESIGN_VARIABLES:
-        out[_DESIGN_UNITS[v]] = np.asarray(X[v], dtype=float)[d_idx]
-    out["body_mass_kg"] = masses[o_idx]
-    out["speed_m_s"] = np.array([s.speed for s in scen], dtype=float)[s_idx]
-    out[objective_column(problem.base.objective.kind)] = r["J"].ravel()
-    out["suspension_travel_m"] = r["travel"][..., 0].ravel()
-    out["cushion_travel_m"] = r["travel"][..., 1].ravel()
-    out["feasible"] = feasible.ravel()
-    return out
+    return chunk_rows(problem, U, chunk_values(problem, U), start, chunk)
 
 
 @dataclass(frozen=True, slots=True)
@@ -408,11 +436,9 @@ def _on_dask(client, problem, U, bounds, progress, stop) -> dict[int, dict[str, 
     [shared] = client.scatter([problem], broadcast=True, hash=False)
     keys = [f"seatopt-sweep-{token}-{i}" for i in range(len(bounds))]
     submitted = client.map(
-        sweep_chunk,
+        chunk_values,
         [shared] * len(bounds),
         [U[a:b] for a, b in bounds],
-        [a for a, _ in bounds],
-        list(range(len(bounds))),
         key=keys,
         pure=False,
         retries=2,
@@ -432,8 +458,10 @@ def _on_dask(client, problem, U, bounds, progress, stop) -> dict[int, dict[str, 
                 time.sleep(0.05)
                 continue
             new = [fut for fut in batch if futures[fut] not in parts]
-            for fut, part in zip(new, client.gather(new), strict=True):
-                parts[futures[fut]] = part
+            for fut, values in zip(new, client.gather(new), strict=True):
+                i = futures[fut]
+                a, b = bounds[i]
+                parts[i] = chunk_rows(problem, U[a:b], values, a, i)
             if new and progress is not None:
                 progress(len(parts))
     finally:
