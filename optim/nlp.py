@@ -37,7 +37,7 @@ from __future__ import annotations
 import math
 import threading
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from types import SimpleNamespace
 from typing import Any, cast
@@ -68,6 +68,8 @@ __all__ = [
     "solve_nlp",
     "distinct_starts",
     "casadi_namespace",
+    "start_records",
+    "START_FIELDS",
     "stop_callback",
 ]
 
@@ -128,6 +130,24 @@ class _Start:
     message: str
     lam_g: np.ndarray | None
     wall_time: float
+
+
+#: What ``stats["starts"]`` reports of each start, in this order.
+START_FIELDS = (
+    "origin",
+    "objective",
+    "status",
+    "violation",
+    "iterations",
+    "evaluations",
+    "wall_time",
+)
+
+
+def start_records(results: Sequence[Any]) -> list[dict[str, Any]]:
+    """Each start's origin, local optimum and cost (:data:`START_FIELDS`), the
+    ``stats["starts"]`` of the design NLP and of the robust NLP."""
+    return [{k: getattr(r, k) for k in START_FIELDS} for r in results]
 
 
 def stop_callback(ca: Any, nx: int, ng: int, np_: int) -> Any:
@@ -781,18 +801,7 @@ class DesignNLP:
         distinct = distinct_optima(objs)
         return {
             "screening": screen_info,
-            "starts": [
-                {
-                    "origin": r.origin,
-                    "objective": r.objective,
-                    "status": r.status,
-                    "violation": r.violation,
-                    "iterations": r.iterations,
-                    "evaluations": r.evaluations,
-                    "wall_time": r.wall_time,
-                }
-                for r in results
-            ],
+            "starts": start_records(results),
             "starts_planned": {
                 o: sum(1 for p, _ in plan if p == o) for o in ("initial", "screening", "hypercube")
             },

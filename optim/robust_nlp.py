@@ -57,6 +57,7 @@ from .nlp import (
     distinct_optima,
     distinct_starts,
     run_starts,
+    start_records,
     stop_callback,
 )
 from .population import HUMAN_PARAMETERS
@@ -525,18 +526,7 @@ class RobustNLP:
         distinct = distinct_optima([cast(float, r.objective) for r in ok])
         stats = {
             "screening": screen_info,
-            "starts": [
-                {
-                    "origin": r.origin,
-                    "objective": r.objective,
-                    "status": r.status,
-                    "violation": r.violation,
-                    "iterations": r.iterations,
-                    "evaluations": r.evaluations,
-                    "wall_time": r.wall_time,
-                }
-                for r in results
-            ],
+            "starts": start_records(results),
             "distinct_optima": distinct,
             "stopped_by": stopped_by,
             "occupants": len(rp.population),
