@@ -80,15 +80,26 @@ def _run_task(kind: str, request: dict[str, Any], name: str) -> tuple[str, Any]:
     from .problems import problem_of_exception
 
     client = distributed.get_client()
+    worker = distributed.get_worker()
     stop = distributed.Event(name + "-stop", client=client)
     done = distributed.Variable(name + "-progress", client=client)
     last = [0.0, False]
+
+    def abandoned() -> bool:
+        # The scheduler released the task (its future was cancelled past the grace,
+        # or the API that held it died): the worker marks it ``cancelled`` but
+        # cannot stop the thread, so the computation must notice by itself.
+        ts = worker.state.tasks.get(name)
+        return ts is None or ts.state in ("cancelled", "released", "forgotten")
 
     def should_stop() -> bool:
         now = time.monotonic()
         if now - last[0] >= 0.1:  # one scheduler round-trip per 0.1 s at most
             last[0] = now
-            last[1] = stop.is_set()
+            try:
+                last[1] = abandoned() or stop.is_set()
+            except Exception:  # the scheduler is unreachable: the task is lost anyway
+                last[1] = abandoned()
         return bool(last[1])
 
     def progress(n: int) -> None:
@@ -166,8 +177,15 @@ class DaskHandle:
             if self.future.status == "finished":
                 kind, data = self.future.result()
                 out.append(Message(kind, data))
-            elif self.future.status == "cancelled" or self.terminated:
+            elif self.terminated or (
+                self.future.status == "cancelled" and self.cancelled_at is not None
+            ):
                 out.append(Message("cancelled", "terminated"))
+            elif self.future.status == "cancelled":
+                # not cancelled by us: the client lost the scheduler (or was closed)
+                out.append(
+                    Message("lost", "the Dask scheduler connection was lost during the task")
+                )
             else:
                 exc = self.future.exception()
                 out.append(Message("died", f"the Dask task failed: {type(exc).__name__}: {exc}"))
@@ -234,6 +252,13 @@ class DaskExecutor:
         """The cluster's client, connected on first use; every worker (and each one
         joining later) is readied by :class:`~service.dask_preload.Preload`."""
         with self._lock:
+            if self._client is not None and self._client.status not in ("running", "connecting"):
+                # the client gave up on a lost scheduler and closed itself: connect anew
+                try:
+                    self._client.close()
+                except Exception:
+                    pass
+                self._client = None
             if self._client is None:
                 from .dask_preload import Preload
 

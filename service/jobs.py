@@ -179,6 +179,17 @@ class JobStore:
             ),
         )
 
+    def requeue(self, job_id: str, message: str, *, refund: bool = False) -> bool:
+        """running -> queued (``refund``: the attempt did not start, so it does not
+        count); False if it is no longer running."""
+        cur = self._exec(
+            "UPDATE jobs SET status = 'queued', progress_done = 0, started_at = NULL, "
+            f"message = ?{', attempts = attempts - 1' if refund else ''} WHERE id = ? "
+            "AND status = 'running'",
+            (message, job_id),
+        )
+        return cur.rowcount == 1
+
     def request_cancel(self, job_id: str) -> None:
         self._exec("UPDATE jobs SET cancel_requested = 1 WHERE id = ?", (job_id,))
 
@@ -189,6 +200,10 @@ class JobStore:
                 "SELECT id FROM jobs WHERE status = 'running' AND cancel_requested = 1"
             )
         ]
+
+    #: Seconds between recoveries while running (None: only at start-up, as one
+    #: server owns an SQLite file and all its running jobs).
+    recover_every: float | None = None
 
     def _orphans(self) -> list[Any]:
         """Running jobs no live server runs (here: all, as one server owns the file)."""
@@ -208,16 +223,20 @@ class JobStore:
                     message="cancelled; the server stopped before the worker did",
                 )
             elif r["attempts"] < max_attempts:
-                self._exec(
+                # only the attempt that was seen stale: another replica may have
+                # re-queued and claimed it meanwhile (claiming counts an attempt)
+                cur = self._exec(
                     "UPDATE jobs SET status = 'queued', progress_done = 0, "
-                    "started_at = NULL, message = ? WHERE id = ?",
+                    "started_at = NULL, message = ? WHERE id = ? AND status = 'running' "
+                    "AND attempts = ?",
                     (
                         f"re-queued: the server stopped during attempt {r['attempts']} "
                         f"(of at most {max_attempts})",
                         r["id"],
+                        r["attempts"],
                     ),
                 )
-                requeued += 1
+                requeued += cur.rowcount == 1
             else:
                 self.finish(
                     r["id"],
@@ -261,6 +280,7 @@ class JobManager:
         self._stop = threading.Event()
         self._thread: threading.Thread | None = None
         self._started = threading.Lock()
+        self._hold_until = 0.0  # the executor could not start a job: retry after this
 
     # -- life cycle ---------------------------------------------------------------
 
@@ -325,8 +345,25 @@ class JobManager:
             pass
 
     def _loop(self) -> None:
+        every = self.store.recover_every
+        last_recover = time.monotonic()
         while not self._stop.is_set():
             try:
+                if every is not None and time.monotonic() - last_recover >= every:
+                    # jobs of a replica that died while this one runs
+                    last_recover = time.monotonic()
+                    requeued, interrupted = self.store.recover(self.max_attempts)
+                    if requeued or interrupted:
+                        _log.warning(
+                            "recovered jobs of a stopped replica: %d re-queued, %d interrupted",
+                            requeued,
+                            interrupted,
+                        )
+                if time.monotonic() < self._hold_until:
+                    self._cancels()
+                    self._collect()
+                    self._stop.wait(0.25)
+                    continue
                 self._fill()
                 self._cancels()
                 waitables = (
@@ -352,7 +389,18 @@ class JobManager:
                 continue
             try:
                 w = self.executor.start(row["kind"], json.loads(row["request"]))
+            except (OSError, TimeoutError) as exc:
+                # the cluster is unreachable (a Dask scheduler down): the job waits
+                _log.warning("job %s could not start, kept queued: %r", row["id"], exc)
+                self.store.requeue(
+                    row["id"],
+                    f"queued: the executor is unreachable ({type(exc).__name__}: {exc}); retrying",
+                    refund=True,
+                )
+                self._hold_until = time.monotonic() + 2.0
+                return
             except Exception as exc:
+                _log.exception("job %s could not start", row["id"])
                 self.store.finish(
                     row["id"],
                     "failed",
@@ -397,6 +445,23 @@ class JobManager:
             self.store.finish(job_id, "cancelled", message=f"cancelled: {how}")
         elif m.kind == "error":
             self.store.finish(job_id, "failed", error=m.data)
+        elif m.kind == "lost" and w.cancelled_at is None:
+            # the cluster lost the task (not the computation's fault): run it again
+            row = self.store.get(job_id)
+            attempts = row["attempts"] if row is not None else self.max_attempts
+            _log.warning("job %s: %s (attempt %d)", job_id, m.data, attempts)
+            if attempts < self.max_attempts:
+                self.store.requeue(
+                    job_id,
+                    f"re-queued: {m.data} (attempt {attempts} of at most {self.max_attempts})",
+                )
+            else:
+                self.store.finish(
+                    job_id,
+                    "interrupted",
+                    message=f"interrupted: {m.data} during attempt {attempts}, the last of "
+                    f"SEATOPT_MAX_JOB_ATTEMPTS = {self.max_attempts}; submit it again",
+                )
         elif w.cancelled_at is not None:
             self.store.finish(job_id, "cancelled", message="cancelled: its worker was terminated")
         else:

@@ -75,6 +75,11 @@ def _row_factory(cursor):
 class PgJobStore(JobStore):
     """Jobs in a PostgreSQL table (autocommit), for replicas sharing one database."""
 
+    #: a replica re-queues the jobs of replicas that died while it runs, not only at
+    #: start-up: a job is taken over between STALE and STALE + this after its
+    #: replica's last heartbeat
+    recover_every: float | None = 5.0
+
     def __init__(self, url: str) -> None:
         try:
             import psycopg
