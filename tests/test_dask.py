@@ -96,7 +96,8 @@ def _spawn(*args: str) -> subprocess.Popen:
 @contextlib.contextmanager
 def _processes(n_workers: int = 2):
     """A scheduler and ``n_workers`` single-threaded workers, each a process of its
-    own (no nanny: a killed worker stays dead)."""
+    own (no nanny: a killed worker stays dead): yields the scheduler's address, the
+    workers' and the scheduler's processes."""
     if not DASK.exists():
         pytest.skip(f"no dask command next to {sys.executable}")
     port = _free_port()
@@ -118,7 +119,7 @@ def _processes(n_workers: int = 2):
         for i in range(n_workers)
     ]
     try:
-        yield addr, workers
+        yield addr, workers, procs[0]
     finally:
         for p in workers + procs:
             if p.poll() is None:
@@ -133,8 +134,8 @@ def _processes(n_workers: int = 2):
 
 @pytest.fixture(scope="module")
 def processes():
-    with _processes() as running:
-        yield running
+    with _processes() as (addr, workers, _):
+        yield addr, workers
 
 
 def test_a_worker_killed_mid_sweep_loses_no_chunk(rp, processes, tmp_path):
@@ -308,7 +309,10 @@ def test_a_job_whose_dask_worker_is_killed_completes_on_another(tmp_path):
     """SIGKILL the worker computing a job: Dask re-runs the task on the other
     worker, the job succeeds with the seeded result, nothing is lost."""
     request = {"method": "ga", "pop_size": 40, "generations": 400, "seed": 3}
-    with _processes() as (addr, workers), distributed.Client(addr, set_as_default=False) as obs:
+    with (
+        _processes() as (addr, workers, _),
+        distributed.Client(addr, set_as_default=False) as obs,
+    ):
         obs.wait_for_workers(2, timeout=60)
         pids = obs.run(os.getpid)
         app = create_app(
@@ -330,3 +334,79 @@ def test_a_job_whose_dask_worker_is_killed_completes_on_another(tmp_path):
     local = operations.run("optimise", request)
     assert j["result"]["objective"] == local["objective"]
     assert j["result"]["design"] == local["design"]
+
+
+def _executing(client) -> int:
+    """Tasks computing on the cluster's workers right now."""
+    return sum(client.run(lambda dask_worker: dask_worker.state.executing_count).values())
+
+
+def test_a_task_whose_api_went_away_stops_computing(cluster):
+    """The API holding a job's future disappears (here its client closes; a killed
+    API's connection drops the same way): the scheduler releases the task, and the
+    computation notices at its next check instead of running on for nobody."""
+    from test_service_jobs import LONG_GA
+
+    from service.dask_executor import DaskExecutor
+
+    executor = DaskExecutor(cluster.scheduler_address)
+    with distributed.Client(cluster, set_as_default=False) as observer:
+        handle = executor.start("optimise", LONG_GA)  # about a minute of GA
+        for _ in range(300):
+            if _executing(observer) == 1 and handle._progress.get() >= 1:
+                break
+            time.sleep(0.1)
+        assert _executing(observer) == 1
+        executor.close()
+        t = time.monotonic()
+        while _executing(observer) and time.monotonic() - t < 10:
+            time.sleep(0.1)
+        stopped_after = time.monotonic() - t
+        assert _executing(observer) == 0, "the abandoned task kept computing"
+        # the task checks every 0.1 s; 3 s is generous for a loaded machine
+        assert stopped_after < 3, stopped_after
+
+
+def test_losing_the_scheduler_requeues_running_jobs_and_keeps_new_ones_queued(tmp_path):
+    """The scheduler dies under a running job: the job goes back to the queue (not
+    'cancelled'), jobs submitted meanwhile wait (not 'failed'), and once a
+    scheduler and a worker answer again on the same address every job succeeds."""
+    from test_service_jobs import DOE
+
+    with _processes(n_workers=1) as (addr, workers, scheduler):
+        app = create_app(
+            Settings(job_db=str(tmp_path / "j.sqlite3"), workers=1, dask_scheduler=addr)
+        )
+        with TestClient(app) as c:
+            request = {"method": "ga", "pop_size": 40, "generations": 150, "seed": 3}
+            job = c.post("/v1/jobs", json={"kind": "optimise", "request": request}).json()
+            wait(c, job["id"], lambda j: j["status"] == "running" and j["progress"]["done"] >= 1)
+            os.kill(scheduler.pid, signal.SIGKILL)
+            j = wait(c, job["id"], lambda j: j["status"] != "running", polls=600)
+            assert j["status"] == "queued", j  # not "cancelled", nor "failed"
+            # re-queued as lost; then (its next start failing) waiting for the cluster
+            assert j["message"].startswith(
+                (
+                    "re-queued: the Dask scheduler connection was lost",
+                    "queued: the executor is unreachable",
+                )
+            ), j
+            later = c.post("/v1/jobs", json={"kind": "doe", "request": DOE}).json()
+            time.sleep(3)  # a few failed starts (each holds the queue for 2 s)
+            for i in (job["id"], later["id"]):  # waiting (or being tried), none failed
+                assert c.get(f"/v1/jobs/{i}").json()["status"] in ("queued", "running")
+            # the cluster comes back on the same address
+            port = addr.rsplit(":", 1)[1]
+            back = [_spawn("scheduler", "--host", "127.0.0.1", "--port", port, "--no-dashboard")]
+            back.append(_spawn("worker", addr, "--nthreads", "1", "--no-nanny", "--no-dashboard"))
+            try:
+                done = [
+                    wait(c, i, lambda j: j["status"] not in ("queued", "running"), polls=1800)
+                    for i in (job["id"], later["id"])
+                ]
+            finally:
+                for p in back:
+                    p.terminate()
+                    p.wait(10)
+    assert [d["status"] for d in done] == ["succeeded", "succeeded"], done
+    assert done[0]["attempts"] == 2

@@ -158,3 +158,25 @@ def test_a_dead_replicas_running_job_is_requeued_and_run(url):
         j = wait(c, job_id, finished)
     assert j["status"] == "succeeded" and j["attempts"] == 2
     assert j["message"].startswith("re-queued: the server stopped during attempt 1")
+
+
+def test_a_running_replica_takes_over_a_replica_that_dies_meanwhile(url):
+    """Recovery is not only at start-up: a replica already running re-queues (and
+    runs) the jobs of a replica whose heartbeat stops while it runs."""
+    import psycopg
+
+    with app(url) as c:
+        c.get("/v1/jobs")  # this replica is up and dispatching
+        dead = PgJobStore(url)
+        job_id = dead.add("doe", DOE, 14, "runs")
+        assert dead.mark_running(job_id)  # claimed by the other replica...
+        dead.close()  # ...which dies
+        with psycopg.connect(url, autocommit=True) as conn:
+            conn.execute(
+                "UPDATE jobs SET heartbeat_at = now() - interval '1 hour' WHERE id = %s",
+                (job_id,),
+            )
+        # within one recovery period (5 s) of the heartbeat going stale
+        j = wait(c, job_id, finished)
+    assert j["status"] == "succeeded" and j["attempts"] == 2
+    assert j["message"].startswith("re-queued: the server stopped during attempt 1")
