@@ -24,7 +24,15 @@ semantics stay those of :class:`~service.executor.ProcessExecutor`:
   (1.6 s measured);
 * results: the task returns the JSON result, which the manager persists as
   for a local worker; a worker that dies is reported ``died`` (Dask first
-  re-runs the task on another worker, up to ``allowed-failures``).
+  re-runs the task on another worker, up to ``allowed-failures``);
+* an abandoned task (the API that held its future died, or the future was
+  cancelled past the grace) is released by the scheduler; ``should_stop``
+  also returns True once the worker no longer holds the task, so it stops
+  at its next check;
+* a lost scheduler: the client cancels its futures, which :meth:`DaskHandle.poll`
+  reports as ``lost`` (the manager re-queues the job, the attempt counting);
+  a job that cannot start (``OSError``) waits queued, and :attr:`DaskExecutor.client`
+  connects anew once the old client has given up.
 
 ``dask[distributed]`` is an optional dependency (``seatopt[dask]``), imported
 only here and only when a scheduler is configured.

@@ -61,6 +61,13 @@ def _now() -> str:
     return datetime.now(UTC).isoformat(timespec="milliseconds").replace("+00:00", "Z")
 
 
+#: A note on why a queued job waits ("queued: ...") is true only while it is
+#: queued: starting the job clears it (other messages, e.g. why it was re-queued,
+#: stay).
+#: (substr, not LIKE: the same SQL in SQLite and in PostgreSQL's %s paramstyle)
+_CLEAR_WAIT_NOTE = "message = CASE WHEN substr(message, 1, 7) = 'queued:' THEN '' ELSE message END"
+
+
 class JobStore:
     """Jobs in an SQLite file (WAL, every commit synced)."""
 
@@ -131,7 +138,7 @@ class JobStore:
         """queued -> running; False if it is no longer queued (cancelled meanwhile)."""
         cur = self._exec(
             "UPDATE jobs SET status = 'running', attempts = attempts + 1, "
-            "started_at = ?, progress_done = 0 WHERE id = ? AND status = "
+            f"started_at = ?, progress_done = 0, {_CLEAR_WAIT_NOTE} WHERE id = ? AND status = "
             "'queued'",
             (_now(), job_id),
         )

@@ -26,7 +26,7 @@ import threading
 import uuid
 from typing import Any, cast
 
-from .jobs import _SCHEMA, JobStore
+from .jobs import _CLEAR_WAIT_NOTE, _SCHEMA, JobStore
 
 __all__ = ["HEARTBEAT", "STALE", "PgJobStore", "is_postgres_url", "open_store"]
 
@@ -120,8 +120,8 @@ class PgJobStore(JobStore):
     def mark_running(self, job_id: str) -> bool:
         cur = self._exec(
             "UPDATE jobs SET status = 'running', attempts = attempts + 1, "
-            "started_at = ?, progress_done = 0, owner = ?, heartbeat_at = now() "
-            "WHERE id = ? AND status = 'queued'",
+            "started_at = ?, progress_done = 0, owner = ?, heartbeat_at = now(), "
+            f"{_CLEAR_WAIT_NOTE} WHERE id = ? AND status = 'queued'",
             (_now(), self.owner, job_id),
         )
         return cur.rowcount == 1

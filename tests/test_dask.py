@@ -410,3 +410,5 @@ def test_losing_the_scheduler_requeues_running_jobs_and_keeps_new_ones_queued(tm
                     p.wait(10)
     assert [d["status"] for d in done] == ["succeeded", "succeeded"], done
     assert done[0]["attempts"] == 2
+    # the note on why they waited went when they started
+    assert not any(d["message"].startswith("queued:") for d in done), done
