@@ -2,7 +2,7 @@
 # PostgreSQL job store. One image (the repository's Dockerfile with the [dask]
 # extra) runs the API, the scheduler and the workers.
 #
-#   docker compose -p seatopt -f docker/compose.yaml up -d --build --scale worker=4
+#   SEATOPT_WORKERS=4 docker compose -p seatopt -f docker/compose.yaml up -d --build --scale worker=4
 #   curl -s localhost:8000/health
 #
 # Written for both Compose v2 (`docker compose`) and Compose v1 1.29 (`docker-compose`,
@@ -58,7 +58,8 @@ services:
     environment:
       SEATOPT_DASK_SCHEDULER: tcp://scheduler:8786
       SEATOPT_JOB_DB: postgresql://seatopt:seatopt@db:5432/seatopt
-      SEATOPT_WORKERS: "8"  # jobs running on the cluster at once
+      # jobs on the cluster at once: the workers' threads (2 workers x 1; raise with --scale)
+      SEATOPT_WORKERS: "${SEATOPT_WORKERS:-2}"
     ports: ["8000:8000"]
     depends_on:
       db: {condition: service_healthy}
