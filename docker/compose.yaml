@@ -58,7 +58,8 @@ services:
     environment:
       SEATOPT_DASK_SCHEDULER: tcp://scheduler:8786
       SEATOPT_JOB_DB: postgresql://seatopt:seatopt@db:5432/seatopt
-      # jobs on the cluster at once: the workers' threads (2 workers x 1; raise with --scale)
+      # jobs on the cluster at once: the workers' threads (2 workers x 1; raise with --scale);
+      # more wait on the scheduler
       SEATOPT_WORKERS: "${SEATOPT_WORKERS:-2}"
     ports: ["8000:8000"]
     depends_on:

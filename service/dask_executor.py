@@ -13,7 +13,9 @@ semantics stay those of :class:`~service.executor.ProcessExecutor`:
   study and comparison steps, sweep chunks, blocks of a time simulation), so
   the task returns ``cancelled`` by itself, and its worker thread is free,
   within the grace time; tested for the optimise, study, robust and pareto
-  kinds. Past the grace the future is cancelled and the job reported
+  kinds. A task still waiting for a worker thread (more jobs than the
+  cluster's threads) is released at once, its job ``cancelled: before it
+  started on the cluster``. Past the grace the future is cancelled and the job reported
   cancelled, but Dask cannot kill a running task's thread. The longest
   stretch without a check at the request limits is in a simulation of
   ``SEATOPT_MAX_SIMULATE_SAMPLES`` (600,000) samples: 0.3-0.65 s measured
@@ -46,7 +48,7 @@ import uuid
 from multiprocessing import Pipe
 from typing import Any
 
-from .executor import Message
+from .executor import NOT_STARTED, Message
 
 __all__ = ["DaskExecutor", "DaskHandle", "connect"]
 
@@ -89,6 +91,7 @@ def _run_task(kind: str, request: dict[str, Any], name: str) -> tuple[str, Any]:
 
     client = distributed.get_client()
     worker = distributed.get_worker()
+    distributed.Event(name + "-started", client=client).set()
     stop = distributed.Event(name + "-stop", client=client)
     done = distributed.Variable(name + "-progress", client=client)
     last = [0.0, False]
@@ -136,7 +139,9 @@ class DaskHandle:
         self.grace = grace
         self.cancelled_at: float | None = None
         self.terminated = False
+        self.not_started = False  # cancelled while it waited on the scheduler
         self.finished = False
+        self._started = distributed.Event(name + "-started", client=client)
         self._stop = distributed.Event(name + "-stop", client=client)
         self._progress = distributed.Variable(name + "-progress", client=client)
         self._last = -1
@@ -185,6 +190,8 @@ class DaskHandle:
             if self.future.status == "finished":
                 kind, data = self.future.result()
                 out.append(Message(kind, data))
+            elif self.not_started and self.future.status == "cancelled":
+                out.append(Message("cancelled", NOT_STARTED))
             elif self.terminated or (
                 self.future.status == "cancelled" and self.cancelled_at is not None
             ):
@@ -204,6 +211,16 @@ class DaskHandle:
         if self.cancelled_at is None:
             self.cancelled_at = time.monotonic()
             self._stop.set()
+            # A task still waiting for a worker thread would see the stop only once
+            # it starts: release it now (if it started meanwhile, it notices at its
+            # next check that the worker no longer holds it).
+            try:
+                started = self._started.is_set()
+            except Exception:  # the scheduler does not answer: leave it to the grace
+                started = True
+            if not started:
+                self.not_started = True
+                self.future.cancel()
 
     def enforce(self) -> bool:
         if (

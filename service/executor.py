@@ -21,7 +21,11 @@ from dataclasses import dataclass, field
 from multiprocessing.connection import Connection
 from typing import Any, Protocol
 
-__all__ = ["Executor", "Handle", "Message", "ProcessExecutor", "Worker"]
+__all__ = ["NOT_STARTED", "Executor", "Handle", "Message", "ProcessExecutor", "Worker"]
+
+#: The data of a ``cancelled`` message for work cancelled before it started
+#: computing (a Dask task still waiting for a worker thread).
+NOT_STARTED = "not started"
 
 
 @dataclass(slots=True)

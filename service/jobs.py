@@ -25,7 +25,7 @@ from multiprocessing.connection import wait
 from pathlib import Path
 from typing import Any, cast
 
-from .executor import Executor, Message, ProcessExecutor, Worker
+from .executor import NOT_STARTED, Executor, Message, ProcessExecutor, Worker
 from .problems import Conflict, NotFound, TooBusy, problem
 
 __all__ = ["FINAL", "JobStore", "JobManager"]
@@ -445,7 +445,9 @@ class JobManager:
             self.store.finish(job_id, "succeeded", result=m.data)
         elif m.kind == "cancelled":
             how = (
-                "its worker was terminated after the grace time"
+                "before it started on the cluster"
+                if m.data == NOT_STARTED
+                else "its worker was terminated after the grace time"
                 if w.terminated
                 else "the computation stopped cooperatively"
             )

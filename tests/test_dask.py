@@ -412,3 +412,45 @@ def test_losing_the_scheduler_requeues_running_jobs_and_keeps_new_ones_queued(tm
     assert done[0]["attempts"] == 2
     # the note on why they waited went when they started
     assert not any(d["message"].startswith("queued:") for d in done), done
+
+
+def test_cancelling_jobs_still_waiting_for_a_worker_thread_releases_them(cluster, tmp_path):
+    """More jobs than the cluster's 2 worker threads: the 2 computing stop
+    cooperatively, the 2 waiting on the scheduler are released at once (they would
+    otherwise see the stop only when they start)."""
+    from test_service_jobs import LONG_GA
+
+    app = create_app(
+        Settings(
+            job_db=str(tmp_path / "j.sqlite3"), workers=4, dask_scheduler=cluster.scheduler_address
+        )
+    )
+    with TestClient(app) as c, distributed.Client(cluster, set_as_default=False) as observer:
+        ids = [
+            c.post("/v1/jobs", json={"kind": "optimise", "request": LONG_GA}).json()["id"]
+            for _ in range(4)
+        ]
+        for i in ids:
+            wait(c, i, lambda j: j["status"] == "running")
+        for _ in range(300):  # two tasks computing, two waiting for a thread
+            if _executing(observer) == 2:
+                break
+            time.sleep(0.1)
+        assert _executing(observer) == 2
+        computing = []
+        for _ in range(300):
+            computing = [i for i in ids if c.get(f"/v1/jobs/{i}").json()["progress"]["done"] >= 1]
+            if len(computing) == 2:
+                break
+            time.sleep(0.1)
+        waiting = [i for i in ids if i not in computing]
+        # the waiting ones first: cancelling a computing one would free its thread
+        messages = [c.delete(f"/v1/jobs/{i}").json()["message"] for i in waiting + computing]
+        assert messages == 2 * ["cancelled: before it started on the cluster"] + 2 * [
+            "cancelled: the computation stopped cooperatively"
+        ], messages
+        for _ in range(50):
+            if _executing(observer) == 0:
+                break
+            time.sleep(0.1)
+        assert _executing(observer) == 0
