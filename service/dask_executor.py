@@ -245,14 +245,18 @@ class DaskHandle:
     def _close(self) -> None:
         with self._wlock:
             closers = (self.conn.close, self._w.close, self._sentinel.close, self._sw.close)
-        for f in (self._clear_progress, *closers):
+        for f in (self._forget, *closers):
             try:
                 f()
             except Exception:
                 pass
 
-    def _clear_progress(self) -> None:
+    def _forget(self) -> None:
+        """Remove the job's Variable and Events from the scheduler (clearing an
+        Event nobody waits on deletes it), so it keeps no state per finished job."""
         self._progress.delete()
+        self._stop.clear()
+        self._started.clear()
 
 
 class DaskExecutor:

@@ -454,3 +454,29 @@ def test_cancelling_jobs_still_waiting_for_a_worker_thread_releases_them(cluster
                 break
             time.sleep(0.1)
         assert _executing(observer) == 0
+
+
+def test_finished_jobs_leave_no_state_on_the_scheduler(dask_jobs, cluster):
+    """Each job's progress Variable and stop/started Events are removed when it ends."""
+    from test_service_jobs import DOE
+
+    def per_job_state(dask_scheduler):
+        events = dask_scheduler.extensions["events"]._events
+        variables = dask_scheduler.extensions["variables"].variables
+        return sorted(n for n in [*events, *variables] if str(n).startswith("seatopt-job-"))
+
+    with distributed.Client(cluster, set_as_default=False) as observer:
+        before = set(observer.run_on_scheduler(per_job_state))  # other tests' handles
+        ids = [
+            dask_jobs.post("/v1/jobs", json={"kind": "doe", "request": DOE}).json()["id"]
+            for _ in range(3)
+        ]
+        for i in ids:
+            j = wait(dask_jobs, i, lambda j: j["status"] not in ("queued", "running"))
+            assert j["status"] == "succeeded"
+        for _ in range(50):  # the dispatcher forgets a job just after persisting it
+            left = set(observer.run_on_scheduler(per_job_state)) - before
+            if not left:
+                break
+            time.sleep(0.1)
+    assert not left, left
