@@ -68,6 +68,7 @@ __all__ = [
     "solve_nlp",
     "distinct_starts",
     "casadi_namespace",
+    "converged",
     "start_records",
     "START_FIELDS",
     "stop_callback",
@@ -142,6 +143,19 @@ START_FIELDS = (
     "evaluations",
     "wall_time",
 )
+
+
+def converged(results: Sequence[Any], tolerance: float) -> list[Any]:
+    """The starts that count as local optima: IPOPT converged (``optimal`` or
+    ``acceptable``), every constraint holds within ``tolerance`` and the objective
+    exists; in start order."""
+    return [
+        r
+        for r in results
+        if r.status in ("optimal", "acceptable")
+        and r.violation <= tolerance
+        and r.objective is not None
+    ]
 
 
 def start_records(results: Sequence[Any]) -> list[dict[str, Any]]:
@@ -702,13 +716,7 @@ class DesignNLP:
             progress,
         )
         wall = time.perf_counter() - t0
-        ok = [
-            r
-            for r in results
-            if r.status in ("optimal", "acceptable")
-            and r.violation <= 1e-8
-            and r.objective is not None
-        ]
+        ok = converged(results, 1e-8)
         stats = self._stats(results, ok, screen_info, plan, stopped_by, waited)
         total_it = sum(r.iterations for r in results)
         total_ev = sum(r.evaluations for r in results) + int(screen_info["size"])

@@ -54,6 +54,7 @@ from .model import DOF_NAMES, FLOOR_DOF, SystemParameters
 from .nlp import (
     call_ipopt,
     casadi_namespace,
+    converged,
     distinct_optima,
     distinct_starts,
     run_starts,
@@ -516,13 +517,7 @@ class RobustNLP:
             progress,
         )
         wall = time.perf_counter() - t0
-        ok = [
-            r
-            for r in results
-            if r.status in ("optimal", "acceptable")
-            and r.violation <= 1e-7
-            and r.objective is not None
-        ]
+        ok = converged(results, 1e-7)
         distinct = distinct_optima([cast(float, r.objective) for r in ok])
         stats = {
             "screening": screen_info,
