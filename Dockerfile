@@ -26,7 +26,7 @@ USER seatopt
 # Compile the kernels once at build time into the cache, so workers start on
 # the fast path (the build fails if it is unavailable); a host with another
 # CPU model compiles once more, about 4 s.
-RUN python -c "import math, sys; from optim._compiled import warm; t = warm(); \
+RUN python -c "import math, sys; from optim.physics.compiled import warm; t = warm(); \
     print(f'compiled frequency response ready in {t:.1f} s'); sys.exit(math.isnan(t))"
 VOLUME ["/data"]
 EXPOSE 8000

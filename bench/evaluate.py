@@ -7,7 +7,7 @@ returning the complex road and floor ratios of every DOF:
 * loop: one ``numpy.linalg.solve`` per design and frequency (baseline);
 * direct: one batched ``numpy.linalg.solve`` over designs x frequencies;
 * recursion: :func:`optim.frequency_response` on the numpy tree recursion
-  (the fallback, forced with :func:`optim._compiled.disabled`);
+  (the fallback, forced with :func:`optim.physics.compiled.disabled`);
 * compiled: :func:`optim.frequency_response` as shipped, the numba kernel;
 * + floor: the same, and its floor ratios read (one more numpy division).
 
@@ -25,7 +25,8 @@ import time
 
 import numpy as np
 
-from optim import _compiled, assemble, frequency_response, frequency_response_direct, get_preset
+from optim import assemble, frequency_response, frequency_response_direct, get_preset
+from optim.physics import compiled
 
 
 def designs(n: int, seed: int = 0):
@@ -58,7 +59,7 @@ def timed(fn, repeat=3):
 
 
 def _numpy_response(batch, f):
-    with _compiled.disabled():
+    with compiled.disabled():
         return frequency_response(batch, f)
 
 
@@ -69,7 +70,7 @@ def _with_floor(batch, f):
 
 
 def main(n_designs: int = 1000, n_freq: int = 500, repeat: int = 5) -> None:
-    t_first = _compiled.warm()
+    t_first = compiled.warm()
     batch = designs(n_designs)
     f = np.geomspace(0.1, 50.0, n_freq)
     n_loop = max(1, n_designs // 20)
@@ -86,7 +87,7 @@ def main(n_designs: int = 1000, n_freq: int = 500, repeat: int = 5) -> None:
         f"{n_designs} designs x {n_freq} frequencies (loop on {n_loop} designs), "
         f"best and median of {repeat}"
     )
-    if _compiled.available():
+    if compiled.available():
         import numba
 
         print(

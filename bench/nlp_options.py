@@ -1,12 +1,12 @@
 """CasADi options of the design NLP on the band-peak problem, measured in one run.
 
-The problem is the default one of :class:`optim.problem.DesignProblem` with the
+The problem is the default one of :class:`optim.problem.design_problem.DesignProblem` with the
 band-peak objective (seven free variables, every design constraint, the
 study-calibrated preset); each variant builds its own
-:class:`optim.nlp.DesignNLP` and solves it with the same seeded multistart as
-:func:`optim.nlp.solve_nlp` (8 starts, seed 0). Variants:
+:class:`optim.solvers.nlp.DesignNLP` and solves it with the same seeded multistart as
+:func:`optim.solvers.nlp.solve_nlp` (8 starts, seed 0). Variants:
 
-* ``baseline``: the NLP as :mod:`optim.nlp` builds it (MX graph over a mapped
+* ``baseline``: the NLP as :mod:`optim.solvers.nlp` builds it (MX graph over a mapped
   SX function, limited-memory Hessian);
 * ``expand``: the whole NLP expanded to SX before IPOPT sees it;
 * ``jit``: CasADi's generated C compiled with the system ``gcc`` (``compiler:
@@ -20,7 +20,7 @@ functions, total IPOPT iterations, the optimum, its relative difference to the
 baseline's, and the solve-time ratio baseline / variant. ``DesignNLP``
 prefixes option keys with ``ipopt.``, so the CasADi-level options go in
 through a small subclass that passes them to ``nlpsol`` (this file only;
-:mod:`optim.nlp` is unchanged).
+:mod:`optim.solvers.nlp` is unchanged).
 
 Run: ``python bench/nlp_options.py [starts] [repeat] [variant ...]``.
 """
@@ -37,9 +37,9 @@ from typing import Any
 import casadi
 
 from optim import get_preset
-from optim.nlp import DesignNLP
-from optim.objectives import Objective
-from optim.problem import DesignProblem
+from optim.problem.design_problem import DesignProblem
+from optim.problem.objectives import Objective
+from optim.solvers.nlp import DesignNLP
 
 #: ``jit`` through the system C compiler; -O1 keeps compile time of the large
 #: generated Hessian bounded.

@@ -18,10 +18,10 @@ from __future__ import annotations
 import time
 
 from optim import get_preset
-from optim.ga import solve_ga
-from optim.nlp import solve_nlp
-from optim.objectives import Objective
-from optim.problem import DesignProblem
+from optim.problem.design_problem import DesignProblem
+from optim.problem.objectives import Objective
+from optim.solvers.ga import solve_ga
+from optim.solvers.nlp import solve_nlp
 
 
 def to_reach(target: float, steps: list[tuple[int, float, float | None]]) -> tuple[int, float]:

@@ -1,7 +1,7 @@
 """Optimality benchmark: the NLP's default request against differential
 evolution on the same objective and feasible set.
 
-For every problem of :func:`optim.catalogue.catalogue` on both presets, runs
+For every problem of :func:`optim.problem.catalogue.catalogue` on both presets, runs
 the NLP exactly as a default request does and scipy's differential
 evolution (seeded, 300 generations of 20 x n designs, band peaks on a
 600-point grid during the search, final design evaluated exactly), and
@@ -17,9 +17,9 @@ from __future__ import annotations
 import sys
 
 from optim import get_preset
-from optim.baseline import solve_differential_evolution
-from optim.catalogue import catalogue
-from optim.nlp import solve_nlp
+from optim.problem.catalogue import catalogue
+from optim.solvers.baseline import solve_differential_evolution
+from optim.solvers.nlp import solve_nlp
 
 
 def main() -> int:

@@ -6,9 +6,9 @@ the NHANES body-mass law and its two extremes) x 3 road classes (A 30 m/s,
 B 20 m/s, C 15 m/s), every design constraint per occupant and the 3-sigma
 travel limits) solved in one run by
 
-* the robust NLP (:func:`optim.robust_nlp.solve_robust_nlp`, defaults:
+* the robust NLP (:func:`optim.robust.nlp.solve_robust_nlp`, defaults:
   512 screened designs, 3 basins, 2 hypercube starts);
-* pymoo's GA (:func:`optim.ga.solve_ga`) at its default budget (40 x 60)
+* pymoo's GA (:func:`optim.solvers.ga.solve_ga`) at its default budget (40 x 60)
   and at a large one (100 x 100), seeded.
 
 Prints each method's objective, wall time, model evaluations (one
@@ -25,9 +25,9 @@ from __future__ import annotations
 import sys
 
 from optim import get_preset
-from optim.ga import solve_ga
-from optim.robust import robust_problem
-from optim.robust_nlp import solve_robust_nlp
+from optim.robust.nlp import solve_robust_nlp
+from optim.robust.problem import robust_problem
+from optim.solvers.ga import solve_ga
 
 
 def main() -> int:

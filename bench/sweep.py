@@ -5,7 +5,7 @@ A(8) of the head for 10 occupants x 3 road scenarios, every constraint and the
 travel) swept over a seeded Latin hypercube of ``--designs`` designs in chunks of
 ``--chunk-size``, by
 
-* ``local``: :func:`optim.sweep.sweep` in this process;
+* ``local``: :func:`optim.robust.sweep.sweep` in this process;
 * ``dask-1``, ``dask-2``: a ``distributed.LocalCluster`` on loopback with 1 and 2
   single-threaded worker processes (one Dask thread, one BLAS thread and one
   numba thread each, glibc's default allocator settings), warmed up first (each
@@ -62,8 +62,8 @@ def main() -> int:
     dask.config.set({"distributed.nanny.pre-spawn-environ": env})
 
     from optim import get_preset
-    from optim.robust import robust_problem
-    from optim.sweep import sample_design, sweep
+    from optim.robust.problem import robust_problem
+    from optim.robust.sweep import sample_design, sweep
 
     rp = robust_problem(get_preset("study-calibrated"))
     U = sample_design(len(rp.free), "lhs", args.designs, seed=0)
@@ -92,7 +92,7 @@ def main() -> int:
         executors = {"local": "local", "dask-1": one, "dask-2": two}
         for n, client in ((1, one), (2, two)):
             # every worker imports seatopt and runs a chunk before the timed runs
-            client.run(lambda: __import__("optim.sweep"))
+            client.run(lambda: __import__("optim.robust.sweep"))
             sweep(rp, warm, chunk_size=max(1, len(warm) // (2 * n)), executor=client)
         # Interleaved (local, 1 worker, 2 workers, then again), so that a slow spell
         # of a shared machine does not fall on one executor's runs only.

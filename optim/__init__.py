@@ -6,8 +6,8 @@ command-line skin over it.
 
 from importlib import metadata as _metadata
 
-from .calibrate import IdentificationResult, calibrate_to_study, identify
-from .comfort import (
+from optim.comfort.exposure import evaluate_axes, health_guidance, vibration_total_value
+from optim.comfort.metrics import (
     ComfortMetrics,
     comfort_metrics,
     estimated_vdv,
@@ -15,11 +15,12 @@ from .comfort import (
     weight_signal,
     weighting,
 )
-from .constraints import DEFAULT_BOUNDS, ConstraintRow, ConstraintSettings
-from .cushion import CushionProperties, HoneycombCushion
-from .design import DESIGN_SYMBOLS, DESIGN_VARIABLES, TAGUCHI_RUN1, Design, Preset
-from .doe import DesignSpace, Factor, box_behnken, central_composite, orthogonal_array
-from .errors import (
+from optim.comfort.ride import RideComfort, ride_comfort, simulate_ride
+from optim.comfort.road import ROAD_CLASSES, road_profile
+from optim.doe.designs import DesignSpace, Factor, box_behnken, central_composite, orthogonal_array
+from optim.doe.rsm import ResponseSurface
+from optim.doe.taguchi import analyse as taguchi_analysis
+from optim.errors import (
     Cancelled,
     InfeasibleDesignError,
     InvalidInputError,
@@ -27,16 +28,21 @@ from .errors import (
     SeatoptWarning,
     SolverError,
 )
-from .evaluate import Evaluation, evaluate, resolve_parameters
-from .exposure import evaluate_axes, health_guidance, vibration_total_value
-from .isolator import DoubleDiamondIsolator, IsolatorEquilibrium
-from .model import DOF_NAMES, Matrices, StateSpace, SystemParameters, assemble, state_space
-from .objectives import Objective
-from .optimise import METHODS, optimise
-from .population import BodyMassDistribution, Population, default_population, occupant_preset
-from .presets import PRESET_NAMES, apply_fit, get_preset
-from .problem import DesignProblem
-from .response import (
+from optim.physics.calibrate import IdentificationResult, calibrate_to_study, identify
+from optim.physics.cushion import CushionProperties, HoneycombCushion
+from optim.physics.design import DESIGN_SYMBOLS, DESIGN_VARIABLES, TAGUCHI_RUN1, Design, Preset
+from optim.physics.evaluate import Evaluation, evaluate, resolve_parameters
+from optim.physics.isolator import DoubleDiamondIsolator, IsolatorEquilibrium
+from optim.physics.model import (
+    DOF_NAMES,
+    Matrices,
+    StateSpace,
+    SystemParameters,
+    assemble,
+    state_space,
+)
+from optim.physics.presets import PRESET_NAMES, apply_fit, get_preset
+from optim.physics.response import (
     FrequencyResponse,
     Modes,
     Peak,
@@ -49,15 +55,21 @@ from .response import (
     transmissibility,
     value_at,
 )
-from .result import SolveResult
-from .ride import RideComfort, ride_comfort, simulate_ride
-from .road import ROAD_CLASSES, road_profile
-from .robust import Assessment, RobustProblem, TravelSettings, assess, robust_problem
-from .robust_nlp import solve_robust_nlp
-from .rsm import ResponseSurface
-from .scenarios import DEFAULT_MIX, Scenario, ScenarioMix
-from .taguchi import analyse as taguchi_analysis
-from .timedomain import TimeResponse, half_sine_bump, simulate, sine_input
+from optim.physics.timedomain import TimeResponse, half_sine_bump, simulate, sine_input
+from optim.problem.constraints import DEFAULT_BOUNDS, ConstraintRow, ConstraintSettings
+from optim.problem.design_problem import DesignProblem
+from optim.problem.objectives import Objective
+from optim.problem.result import SolveResult
+from optim.robust.nlp import solve_robust_nlp
+from optim.robust.population import (
+    BodyMassDistribution,
+    Population,
+    default_population,
+    occupant_preset,
+)
+from optim.robust.problem import Assessment, RobustProblem, TravelSettings, assess, robust_problem
+from optim.robust.scenarios import DEFAULT_MIX, Scenario, ScenarioMix
+from optim.solvers.dispatch import METHODS, optimise
 
 try:  # one version source: the installed distribution's metadata (pyproject.toml)
     __version__ = _metadata.version("seatopt")

@@ -52,7 +52,7 @@ class SolverError(SeatoptError, RuntimeError):
 class Cancelled(SeatoptError):
     """Work stopped because its ``should_stop`` callable returned True.
 
-    Raised between the steps of long work (e.g. :func:`optim.study.run_study`);
+    Raised between the steps of long work (e.g. :func:`optim.reports.study.run_study`);
     the optimisers instead return a result with status ``"cancelled"``.
     """
 

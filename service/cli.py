@@ -12,7 +12,7 @@ from collections.abc import Callable, Iterator
 from pathlib import Path
 
 import optim
-from optim.nlp import DEFAULT_BASINS, DEFAULT_SCREENING, DEFAULT_STARTS
+from optim.solvers.nlp import DEFAULT_BASINS, DEFAULT_SCREENING, DEFAULT_STARTS
 
 __all__ = ["main"]
 
@@ -36,7 +36,7 @@ def _evaluate(args: argparse.Namespace) -> int:
     t = optim.value_at(params, 4.0, args.dof, args.reference)
     print(f"{'@ 4 Hz':>9} {t.magnitude:9.5f} {t.level_db:9.3f}")
     if args.plot:
-        from optim.plotting import plot_transmissibility
+        from optim.reports.plotting import plot_transmissibility
 
         out = plot_transmissibility({args.preset: params}, args.plot, dof=args.dof, band_hz=band)
         print(f"plot: {out}")
@@ -56,13 +56,13 @@ def _progress(title: str, total: int | None = None) -> Iterator[Callable[[int], 
 
 
 def _study(args: argparse.Namespace) -> int:
-    from optim.study import STUDY_STEPS, run_study
+    from optim.reports.study import STUDY_STEPS, run_study
 
     with _progress("study", STUDY_STEPS) as tick:
         report = run_study(args.output_dir or None, progress=tick)
     print(report.format())
     if args.markdown:
-        from optim.readme import fill_sections, stale_sections, study_sections
+        from optim.reports.markdown import fill_sections, stale_sections, study_sections
 
         path = Path(args.markdown)
         text = path.read_text()
@@ -87,7 +87,7 @@ def _study(args: argparse.Namespace) -> int:
 
 
 def _calibrate(args: argparse.Namespace) -> int:
-    from optim.calibrate import calibrate_to_study
+    from optim.physics.calibrate import calibrate_to_study
 
     res = calibrate_to_study(optim.get_preset("literature"), starts=args.starts)
     print(f"success: {res.success} ({res.message})")
@@ -103,10 +103,10 @@ def _calibrate(args: argparse.Namespace) -> int:
 def _optimise(args: argparse.Namespace) -> int:
     import dataclasses
 
-    from optim.constraints import ConstraintSettings
-    from optim.objectives import Objective
-    from optim.optimise import optimise, result_dict
-    from optim.problem import DesignProblem
+    from optim.problem.constraints import ConstraintSettings
+    from optim.problem.design_problem import DesignProblem
+    from optim.problem.objectives import Objective
+    from optim.solvers.dispatch import optimise, result_dict
 
     preset = optim.get_preset(args.preset)
     if args.supported_mass is not None:
@@ -172,8 +172,8 @@ def _optimise(args: argparse.Namespace) -> int:
 
 
 def _simulate(args: argparse.Namespace) -> int:
-    from optim.plotting import plot_head_acceleration, ride_title
-    from optim.ride import simulate_ride
+    from optim.comfort.ride import simulate_ride
+    from optim.reports.plotting import plot_head_acceleration, ride_title
 
     params = _params(args)
     sim = simulate_ride(
@@ -477,7 +477,7 @@ def build_parser() -> argparse.ArgumentParser:
     ca = sub.add_parser(
         "calibrate",
         help="re-identify the study-calibrated preset's fit "
-        "(prints optim.presets.STUDY_CALIBRATED_FIT)",
+        "(prints optim.physics.presets.STUDY_CALIBRATED_FIT)",
     )
     ca.add_argument("--starts", type=int, default=5, help="least-squares starts")
     ca.set_defaults(func=_calibrate)

@@ -19,15 +19,15 @@ __all__ = ["Preload"]
 
 
 def _preload() -> None:
-    import optim._compiled
-    import optim.pareto
-    import optim.robust_study
-    import optim.study
-    import optim.sweep  # noqa: F401
+    import optim.physics.compiled
+    import optim.reports.study
+    import optim.robust.comparison
+    import optim.robust.pareto
+    import optim.robust.sweep  # noqa: F401
 
     from . import operations, problems  # noqa: F401
 
-    optim._compiled.warm()
+    optim.physics.compiled.warm()
 
 
 class Preload(WorkerPlugin):

@@ -21,21 +21,21 @@ import numpy as np
 from pydantic import BaseModel
 
 import optim
-from optim import experiments as exp
-from optim.comfort import ComfortMetrics, comfort_metrics, seat_from_signals
-from optim.constraints import ConstraintSettings
-from optim.doe import DesignSpace, Factor, assign_levels
-from optim.exposure import HealthGuidance, evaluate_axes, health_guidance
-from optim.objectives import Objective
-from optim.optimise import _jsonable, result_dict
-from optim.optimise import optimise as run_optimise
-from optim.problem import DesignProblem
-from optim.response import Reference
-from optim.ride import RideComfort, ride_comfort, simulate_ride
-from optim.rsm import ResponseSurface, sequential_model_ss
-from optim.taguchi import analyse
-from optim.timedomain import half_sine_bump
-from optim.timedomain import simulate as simulate_time
+from optim.comfort.exposure import HealthGuidance, evaluate_axes, health_guidance
+from optim.comfort.metrics import ComfortMetrics, comfort_metrics, seat_from_signals
+from optim.comfort.ride import RideComfort, ride_comfort, simulate_ride
+from optim.doe import experiments as exp
+from optim.doe.designs import DesignSpace, Factor, assign_levels
+from optim.doe.rsm import ResponseSurface, sequential_model_ss
+from optim.doe.taguchi import analyse
+from optim.physics.response import Reference
+from optim.physics.timedomain import half_sine_bump
+from optim.physics.timedomain import simulate as simulate_time
+from optim.problem.constraints import ConstraintSettings
+from optim.problem.design_problem import DesignProblem
+from optim.problem.objectives import Objective
+from optim.solvers.dispatch import _jsonable, result_dict
+from optim.solvers.dispatch import optimise as run_optimise
 
 from .config import Settings
 from .robust_schemas import ParetoRequest, ParetoResponse, RobustRequest, RobustResponse
@@ -952,7 +952,7 @@ def study(
     req: StudyRequest, progress: Progress | None = None, should_stop: StopCheck | None = None
 ) -> StudyResponse:
     """The end-to-end study (``seatopt study``) without plots."""
-    from optim.study import run_study
+    from optim.reports.study import run_study
 
     report = run_study(
         None, progress=progress, starts=req.starts, seed=req.seed, should_stop=should_stop
@@ -998,7 +998,7 @@ def robust(
 ) -> RobustResponse:
     """Nominal and robust optima for a population of occupants on a road mix, each
     evaluated for every occupant and scenario."""
-    from optim.robust_study import compare_robust
+    from optim.robust.comparison import compare_robust
 
     c = compare_robust(
         req.to_domain(),
@@ -1022,7 +1022,7 @@ def pareto(
     req: ParetoRequest, progress: Progress | None = None, should_stop: StopCheck | None = None
 ) -> ParetoResponse:
     """The comfort-travel Pareto front by the epsilon-constraint NLP and by NSGA-II."""
-    from optim.pareto import compare_fronts
+    from optim.robust.pareto import compare_fronts
 
     c = compare_fronts(
         req.to_domain(),
@@ -1045,7 +1045,7 @@ def pareto(
 
 
 def _sweep_designs(req: SweepRequest, k: int) -> np.ndarray:
-    from optim.sweep import sample_design
+    from optim.robust.sweep import sample_design
 
     return sample_design(k, req.sampler, req.designs, seed=req.seed, levels=req.levels)
 
@@ -1088,8 +1088,8 @@ def sweep(
     req: SweepRequest, progress: Progress | None = None, should_stop: StopCheck | None = None
 ) -> SweepResponse:
     """A sample of the design space x occupants x scenarios, as a table."""
-    from optim.sweep import objective_column
-    from optim.sweep import sweep as run_sweep
+    from optim.robust.sweep import objective_column
+    from optim.robust.sweep import sweep as run_sweep
 
     rp = req.to_domain()
     with _chunk_executor() as executor:
@@ -1143,7 +1143,7 @@ def plan(kind: str, req: Any) -> tuple[int, str]:
             return req.generations, "generations"
         return 1, "steps"
     if kind == "study":
-        from optim.study import STUDY_STEPS
+        from optim.reports.study import STUDY_STEPS
 
         return STUDY_STEPS, "steps"
     if kind == "doe":
@@ -1192,7 +1192,7 @@ def run(
 
 def transmissibility_figure(req) -> bytes:
     """PNG or SVG bytes of the transmissibility of the chosen DOFs."""
-    from optim.plotting import plot_transmissibility
+    from optim.reports.plotting import plot_transmissibility
 
     params = _resolve(req.preset, req.design, req.parameters)
     label = "parameters" if req.parameters else ("design" if req.design else req.preset)
@@ -1211,7 +1211,7 @@ def transmissibility_figure(req) -> bytes:
 
 def ride_figure(req) -> bytes:
     """PNG or SVG bytes of the head acceleration time history of a simulation."""
-    from optim.plotting import plot_head_acceleration, ride_title
+    from optim.reports.plotting import plot_head_acceleration, ride_title
 
     sim = SimulateRequest.model_validate(req.model_dump(exclude={"format"}))
     out = simulate(sim.model_copy(update={"decimate": 1}))
@@ -1234,7 +1234,7 @@ def ride_figure(req) -> bytes:
 
 def study_figure(result: dict[str, Any], fmt: str) -> bytes:
     """PNG or SVG bytes of a study result's methods comparison."""
-    from optim.study import plot_methods
+    from optim.reports.study import plot_methods
 
     buf = io.BytesIO()
     plot_methods({m["method"]: m["design"] for m in result["methods"]}, buf, format=fmt)

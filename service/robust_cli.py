@@ -7,12 +7,12 @@ import json
 from pathlib import Path
 
 import optim
-from optim.constraints import ConstraintSettings
-from optim.objectives import OBJECTIVE_KINDS, Objective
-from optim.population import DEFAULT_DISTRIBUTION, BodyMassDistribution, default_population
-from optim.robust import MEASURES, TravelSettings, robust_problem
-from optim.robust_nlp import ROBUST_SCREENING
-from optim.scenarios import DEFAULT_MIX, Scenario, ScenarioMix
+from optim.problem.constraints import ConstraintSettings
+from optim.problem.objectives import OBJECTIVE_KINDS, Objective
+from optim.robust.nlp import ROBUST_SCREENING
+from optim.robust.population import DEFAULT_DISTRIBUTION, BodyMassDistribution, default_population
+from optim.robust.problem import MEASURES, TravelSettings, robust_problem
+from optim.robust.scenarios import DEFAULT_MIX, Scenario, ScenarioMix
 
 __all__ = ["add_robust_commands"]
 
@@ -67,7 +67,7 @@ def _bar(title: str, total: int):
 
 
 def _robust(args: argparse.Namespace) -> int:
-    from optim.robust_study import compare_robust
+    from optim.robust.comparison import compare_robust
 
     rp = _problem(args)
     with _bar("robust", 4) as tick:
@@ -86,7 +86,7 @@ def _robust(args: argparse.Namespace) -> int:
         )
     print(c.format())
     if args.plot:
-        from optim.plotting import plot_robust_comparison
+        from optim.reports.plotting import plot_robust_comparison
 
         print(f"plot: {plot_robust_comparison(c, args.plot)}")
     if args.json:
@@ -96,7 +96,7 @@ def _robust(args: argparse.Namespace) -> int:
 
 
 def _pareto(args: argparse.Namespace) -> int:
-    from optim.pareto import compare_fronts
+    from optim.robust.pareto import compare_fronts
 
     rp = _problem(args)
     with _bar("pareto", args.front_points + 1) as tick:
@@ -114,7 +114,7 @@ def _pareto(args: argparse.Namespace) -> int:
         )
     print(c.format())
     if args.plot:
-        from optim.plotting import plot_pareto
+        from optim.reports.plotting import plot_pareto
 
         out = plot_pareto(
             {"epsilon-constraint NLP": c.front.F, "NSGA-II": c.nsga2.F},
@@ -131,7 +131,7 @@ def _pareto(args: argparse.Namespace) -> int:
 
 
 def _clean(v):
-    from optim.optimise import _jsonable
+    from optim.solvers.dispatch import _jsonable
 
     return _jsonable(v)
 

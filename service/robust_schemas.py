@@ -12,17 +12,17 @@ from typing import Annotated, Any, Literal
 from pydantic import BaseModel, ConfigDict, Field
 
 import optim
-from optim.constraints import ConstraintSettings
-from optim.objectives import Objective
-from optim.population import (
+from optim.problem.constraints import ConstraintSettings
+from optim.problem.objectives import Objective
+from optim.robust.nlp import ROBUST_SCREENING
+from optim.robust.population import (
     NHANES_BODY_MASS,
     BodyMassDistribution,
     Population,
     default_population,
 )
-from optim.robust import RobustProblem, TravelSettings, robust_problem
-from optim.robust_nlp import ROBUST_SCREENING
-from optim.scenarios import DEFAULT_MIX, ScenarioMix
+from optim.robust.problem import RobustProblem, TravelSettings, robust_problem
+from optim.robust.scenarios import DEFAULT_MIX, ScenarioMix
 
 from .schemas import (
     ConstraintsIn,
@@ -68,7 +68,7 @@ Weight = Annotated[float, Field(strict=True, ge=0, le=1, description="Weight, >=
 
 class PopulationIn(BaseModel):
     """The occupants: explicit body masses with weights, or the quadrature of
-    the NHANES body-mass law (optim.population)."""
+    the NHANES body-mass law (optim.robust.population)."""
 
     model_config = _STRICT
     body_masses: list[BodyMass] | None = Field(
@@ -145,7 +145,7 @@ class ScenarioIn(BaseModel):
 
 
 class TravelIn(BaseModel):
-    """Dynamic travel limits (optim.robust.TravelSettings)."""
+    """Dynamic travel limits (optim.robust.problem.TravelSettings)."""
 
     model_config = _STRICT
     suspension_stroke: Num = Field(

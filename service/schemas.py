@@ -7,11 +7,11 @@ from typing import Annotated, Any, Literal
 from pydantic import BaseModel, BeforeValidator, ConfigDict, Field, model_validator
 from pydantic_core import PydanticCustomError
 
-from optim.comfort import OffsetMode, Weighting
-from optim.doe import AlphaRule, CubeKind
-from optim.exposure import Purpose
-from optim.nlp import DEFAULT_BASINS, DEFAULT_SCREENING, DEFAULT_STARTS
-from optim.taguchi import SNKind
+from optim.comfort.exposure import Purpose
+from optim.comfort.metrics import OffsetMode, Weighting
+from optim.doe.designs import AlphaRule, CubeKind
+from optim.doe.taguchi import SNKind
+from optim.solvers.nlp import DEFAULT_BASINS, DEFAULT_SCREENING, DEFAULT_STARTS
 
 __all__ = [
     "DesignIn",
@@ -413,7 +413,8 @@ class DoeResponse(_Out):
     )
     infeasible: list[str | None] | None = Field(description="Why a run could not be built.")
     violated: list[list[str]] | None = Field(
-        None, description="Design constraints (optim.constraints defaults) each run violates."
+        None,
+        description="Design constraints (optim.problem.constraints defaults) each run violates.",
     )
 
 
@@ -657,7 +658,7 @@ class ObjectiveIn(_In):
 
 
 class ConstraintsIn(_In):
-    """Design constraint settings (defaults documented in optim.constraints)."""
+    """Design constraint settings (defaults documented in optim.problem.constraints)."""
 
     model_config = _STRICT
     mode: Literal["full", "model-validity"] = Field(
@@ -696,7 +697,7 @@ class OptimiseRequest(_In):
     bounds: dict[DesignVariable, tuple[Num, Num]] = Field(
         default_factory=dict,
         description="(low, high) per free variable, SI (theta in "
-        "degrees); defaults documented in optim.constraints.DEFAULT_BOUNDS.",
+        "degrees); defaults documented in optim.problem.constraints.DEFAULT_BOUNDS.",
     )
     fixed: DesignIn | None = Field(
         None, description="Values of the variables not free (default the study's Taguchi run 1)."

@@ -6,7 +6,7 @@ from __future__ import annotations
 import argparse
 import json
 
-from optim.sweep import SAMPLERS, sample_design, sweep
+from optim.robust.sweep import SAMPLERS, sample_design, sweep
 
 __all__ = ["add_sweep_command"]
 

@@ -1,5 +1,5 @@
 """Request and response of a ``sweep`` job: a sample of the design space x occupants x
-scenarios (:mod:`optim.sweep`), the table returned in the job's result."""
+scenarios (:mod:`optim.robust.sweep`), the table returned in the job's result."""
 
 from __future__ import annotations
 
@@ -7,7 +7,7 @@ from typing import Literal
 
 from pydantic import BaseModel, ConfigDict, Field
 
-from optim.sweep import Sampler
+from optim.robust.sweep import Sampler
 
 from .robust_schemas import RobustProblemIn
 from .schemas import Int, _JobIn

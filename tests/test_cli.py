@@ -81,11 +81,11 @@ def test_calibrate_prints_the_fit_to_commit(monkeypatch, capsys):
     # the command's wiring; the calibration itself is re-run in test_presets
     import numpy as np
 
-    import optim.calibrate
-    from optim.presets import STUDY_CALIBRATED_FIT
+    import optim.physics.calibrate
+    from optim.physics.presets import STUDY_CALIBRATED_FIT
 
     def fake(preset, **kw):
-        return optim.calibrate.IdentificationResult(
+        return optim.physics.calibrate.IdentificationResult(
             success=True,
             values=dict(STUDY_CALIBRATED_FIT),
             bounds={},
@@ -95,7 +95,7 @@ def test_calibrate_prints_the_fit_to_commit(monkeypatch, capsys):
             message="stub",
         )
 
-    monkeypatch.setattr(optim.calibrate, "calibrate_to_study", fake)
+    monkeypatch.setattr(optim.physics.calibrate, "calibrate_to_study", fake)
     assert main(["calibrate", "--starts", "1"]) == 0
     out = capsys.readouterr().out
     assert "STUDY_CALIBRATED_FIT = {" in out and repr(STUDY_CALIBRATED_FIT["k6"]) in out

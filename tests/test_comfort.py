@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from optim import InvalidInputError
-from optim.comfort import (
+from optim.comfort.metrics import (
     MIN_SAMPLE_RATE,
     a8,
     comfort_metrics,
@@ -313,7 +313,7 @@ def test_offset_kept_on_request_corrupts_the_metrics():
 
 
 def test_remove_offset_forms():
-    from optim.comfort import remove_offset
+    from optim.comfort.metrics import remove_offset
 
     t = np.linspace(0, 1, 101)
     np.testing.assert_allclose(remove_offset(3 + 2 * t), 0, atol=1e-12)
@@ -328,7 +328,7 @@ def test_remove_offset_forms():
 
 
 def test_evdv_and_gaussian_vdv_are_named_apart():
-    from optim.comfort import estimated_vdv, gaussian_vdv
+    from optim.comfort.metrics import estimated_vdv, gaussian_vdv
 
     # ISO 2631-1 6.3.3 eq. (10): eVDV = 1.4 a_w T^(1/4); Gaussian: (3T)^(1/4) a_w
     assert estimated_vdv(0.5, 8 * 3600) == pytest.approx(1.4 * 0.5 * 28800**0.25)
@@ -381,7 +381,7 @@ def test_wj_step_limits():
 def _polynomial_weighting(f, f1, f2, f3, f4, q4, f5, q5, f6, q6):
     # An independent transcription of the parameters (janiex/SimulinkMatlab,
     # Matlab/ISO2631.m: Wf, Wc, We, Wj cases), built as s-polynomials in the
-    # form that code uses rather than from optim.comfort's product formula.
+    # form that code uses rather than from optim.comfort.metrics's product formula.
     s = 2j * np.pi * np.asarray(f, float)
     w = [2 * np.pi * x for x in (f1, f2, f3, f4, f5, f6)]
     band = (

@@ -1,7 +1,7 @@
 """The compiled frequency response against the numpy recursion, and its fallback.
 
-References: the numpy tree recursion (:func:`optim.response._ratios_numpy`, the
-same :mod:`optim._tree` code the NLP differentiates) and the dense complex
+References: the numpy tree recursion (:func:`optim.physics.response._ratios_numpy`, the
+same :mod:`optim.physics.tree` code the NLP differentiates) and the dense complex
 solve (:func:`optim.frequency_response_direct`). The fallback is checked in
 fresh interpreters, since it is decided once per process.
 """
@@ -19,20 +19,19 @@ from hypothesis import strategies as st
 
 from optim import (
     SystemParameters,
-    _compiled,
     frequency_response,
     frequency_response_direct,
     get_preset,
-    response,
 )
-from optim.design import TAGUCHI_RUN1
-from optim.experiments import evaluate_runs
-from optim.objectives import Objective, objective_values
-from optim.problem import DesignProblem
-from optim.ride import ride_comfort
+from optim.comfort.ride import ride_comfort
+from optim.doe.experiments import evaluate_runs
+from optim.physics import compiled, response
+from optim.physics.design import TAGUCHI_RUN1
+from optim.problem.design_problem import DesignProblem
+from optim.problem.objectives import Objective, objective_values
 
 pytest.importorskip("numba")
-from optim import _kernel  # noqa: E402
+from optim.physics import kernel  # noqa: E402
 
 BASE = get_preset("study-calibrated").parameters
 NAMES = SystemParameters.numeric_fields()
@@ -64,7 +63,7 @@ def _relative(a, b):
 
 
 def test_parameter_order_is_the_models():
-    assert _kernel.PARAMETERS == NAMES
+    assert kernel.PARAMETERS == NAMES
 
 
 @settings(max_examples=60, deadline=None)
@@ -76,11 +75,11 @@ def test_parameter_order_is_the_models():
 def test_compiled_equals_numpy_recursion(batch, freqs, coupling):
     batch = [p.replace(coupling=coupling) for p in batch]
     f = np.array(freqs)
-    road = _compiled.ratios(response._parameter_matrix(batch), 2 * np.pi * f, coupling)
+    road = compiled.ratios(response._parameter_matrix(batch), 2 * np.pi * f, coupling)
     assert road is not None and road.shape == (len(batch), 7, f.size)
     assert _relative(road, _numpy(batch, f)) <= 1e-12
     # the floor reference of the public result, against numpy's
-    with _compiled.disabled():
+    with compiled.disabled():
         ref = frequency_response(batch, f)
     assert _relative(frequency_response(batch, f).floor, ref.floor) <= 1e-12
 
@@ -91,8 +90,8 @@ def test_parallel_kernel_equals_numpy_and_dense_solve(coupling):
     # partial block, and designs that differ in every parameter
     rng = np.random.default_rng(3)
     batch = [_design(10.0 ** rng.uniform(-0.5, 0.5, 23), None, coupling) for _ in range(60)]
-    f = np.concatenate([[0.0], np.geomspace(0.05, 80.0, 2 * _kernel.BLOCK + 37)])
-    assert len(batch) * f.size >= _compiled.PARALLEL_POINTS
+    f = np.concatenate([[0.0], np.geomspace(0.05, 80.0, 2 * kernel.BLOCK + 37)])
+    assert len(batch) * f.size >= compiled.PARALLEL_POINTS
     fr = frequency_response(batch, f)
     assert _relative(fr.road, _numpy(batch, f)) <= 1e-12
     dense = frequency_response_direct(batch[:5], f)
@@ -112,7 +111,7 @@ def test_parameter_arrays_take_the_same_path():
     batch = [p.replace(m5=batch[0].m5) for p in batch]
     z = response.response_arrays(P, f, "series")
     np.testing.assert_array_equal(z, frequency_response(batch, f).road)
-    with _compiled.disabled():
+    with compiled.disabled():
         assert _relative(response.response_arrays(P, f, "series"), z) <= 1e-12
 
 
@@ -130,10 +129,10 @@ def test_one_floor_ratio_equals_the_floor_row():
 def test_absurd_frequencies_go_to_numpy():
     # the kernel's unscaled division could overflow above 1e70 rad/s
     P = response._parameter_matrix([BASE])
-    assert _compiled.ratios(P, np.array([1.0, 1e69]), "series") is not None
-    assert _compiled.ratios(P, np.array([1.0, 1e71]), "series") is None
+    assert compiled.ratios(P, np.array([1.0, 1e69]), "series") is not None
+    assert compiled.ratios(P, np.array([1.0, 1e71]), "series") is None
     fr = frequency_response(BASE, [1.0, 1e71 / (2 * np.pi)])
-    with _compiled.disabled():
+    with compiled.disabled():
         np.testing.assert_array_equal(fr.road, frequency_response(BASE, fr.frequencies).road)
 
 
@@ -142,10 +141,10 @@ def test_serial_and_parallel_kernels_agree_bit_for_bit():
     P = response._parameter_matrix(
         [_design(10.0 ** rng.uniform(-1, 1, 23), None, "series") for _ in range(7)]
     )
-    w = 2 * np.pi * np.geomspace(0.1, 50.0, 3 * _kernel.BLOCK + 1)
+    w = 2 * np.pi * np.geomspace(0.1, 50.0, 3 * kernel.BLOCK + 1)
     out = [np.empty((7, 7, w.size), complex) for _ in range(2)]
-    _kernel.ratios_serial(P, w, True, out[0])
-    _kernel.ratios_parallel(P, w, True, out[1])
+    kernel.ratios_serial(P, w, True, out[0])
+    kernel.ratios_parallel(P, w, True, out[1])
     np.testing.assert_array_equal(out[0], out[1])
 
 
@@ -175,13 +174,13 @@ def test_concurrent_callers_get_their_own_results():
 
 def test_consumers_go_through_the_compiled_path(monkeypatch, calibrated):
     calls = []
-    real = _compiled.ratios
+    real = compiled.ratios
 
     def counting(P, w, coupling):
         calls.append(P.shape[0] * w.shape[0])
         return real(P, w, coupling)
 
-    monkeypatch.setattr(_compiled, "ratios", counting)
+    monkeypatch.setattr(compiled, "ratios", counting)
     pb = DesignProblem(preset=calibrated, objective=Objective(kind="band_peak"))
     f, _ = pb.evaluate(np.full((3, 7), 0.5))  # GA and NLP screening
     assert calls and np.all(f < 10)
@@ -206,12 +205,13 @@ import json, sys, warnings
 if sys.argv[1] == "no-numba":
     sys.modules["numba"] = None  # import numba now raises ImportError
 import numpy as np
-from optim import _compiled, frequency_response, frequency_response_direct, get_preset
+from optim.physics import compiled
+from optim import frequency_response, frequency_response_direct, get_preset
 if sys.argv[1] == "broken":
-    from optim import _kernel
+    from optim.physics import kernel
     def broken(*args):
         raise RuntimeError("simulated compilation failure")
-    _kernel.ratios_serial = _kernel.ratios_parallel = broken
+    kernel.ratios_serial = kernel.ratios_parallel = broken
 p = get_preset("study-calibrated").parameters
 f = np.geomspace(0.1, 50.0, 300)
 with warnings.catch_warnings(record=True) as caught:
@@ -220,7 +220,7 @@ with warnings.catch_warnings(record=True) as caught:
     b = frequency_response(p, f)
 ref = frequency_response_direct([p, p.replace(k1=2 * p.k1)], f)
 print(json.dumps({
-    "available": _compiled.available(),
+    "available": compiled.available(),
     "warnings": [str(w.message) for w in caught if w.category.__name__ == "SeatoptWarning"],
     "error": float(np.max(np.abs(a.road - ref.road) / np.abs(ref.road))),
     "floor": float(np.max(np.abs(a.floor - ref.floor) / np.abs(ref.floor))),
@@ -263,7 +263,8 @@ def test_fallback_is_numpy_with_one_warning(mode, env, warns):
 _FORK = r"""
 import os, sys
 import numpy as np
-from optim import _compiled, frequency_response, get_preset
+from optim.physics import compiled
+from optim import frequency_response, get_preset
 p = get_preset("study-calibrated").parameters
 batch = [p.replace(k1=p.k1 * (1 + i / 100)) for i in range(50)]
 f = np.geomspace(0.1, 50.0, 500)
@@ -271,7 +272,7 @@ ref = frequency_response(batch, f).road  # the parallel kernel, before the fork
 pid = os.fork()
 if pid == 0:
     ok = np.array_equal(frequency_response(batch, f).road, ref)
-    os._exit(0 if ok and _compiled.available() else 3)
+    os._exit(0 if ok and compiled.available() else 3)
 _, status = os.waitpid(pid, 0)
 sys.exit(os.waitstatus_to_exitcode(status))
 """

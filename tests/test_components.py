@@ -12,7 +12,7 @@ from optim import (
     InfeasibleDesignError,
     InvalidInputError,
 )
-from optim.isolator import STANDARD_GRAVITY
+from optim.physics.isolator import STANDARD_GRAVITY
 
 ISO = DoubleDiamondIsolator(bar_length=0.02, spring_stiffness=50_000.0, theta_deg=100.0)
 

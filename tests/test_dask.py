@@ -23,9 +23,9 @@ pq = pytest.importorskip("pyarrow.parquet", reason="needs the [dask] extra")
 from fastapi.testclient import TestClient  # noqa: E402
 
 from optim import get_preset  # noqa: E402
-from optim.population import default_population  # noqa: E402
-from optim.robust import robust_problem  # noqa: E402
-from optim.sweep import sample_design, sweep  # noqa: E402
+from optim.robust.population import default_population  # noqa: E402
+from optim.robust.problem import robust_problem  # noqa: E402
+from optim.robust.sweep import sample_design, sweep  # noqa: E402
 from service.app import create_app  # noqa: E402
 from service.config import Settings  # noqa: E402
 

@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from optim import InvalidInputError
-from optim.doe import (
+from optim.doe.designs import (
     ORTHOGONAL_ARRAYS,
     DesignSpace,
     Factor,
@@ -187,8 +187,8 @@ BB_PAPER = {
 
 @pytest.mark.parametrize("k", list(BB_PAPER))
 def test_box_behnken_run_counts_and_blocks(k):
-    from optim.doe import box_behnken_blocks
-    from optim.rsm import model_matrix, model_terms
+    from optim.doe.designs import box_behnken_blocks
+    from optim.doe.rsm import model_matrix, model_terms
 
     runs, b, m = BB_PAPER[k]
     X = box_behnken(k, center=6)
@@ -211,7 +211,7 @@ def test_box_behnken_run_counts_and_blocks(k):
 
 
 def test_box_behnken_balanced_and_orthogonal_blocks():
-    from optim.doe import box_behnken_blocks
+    from optim.doe.designs import box_behnken_blocks
 
     # k = 3, 4, 5, 7: balanced incomplete block designs, every pair exactly once
     for k in (3, 4, 5, 7):
@@ -232,7 +232,7 @@ def test_box_behnken_balanced_and_orthogonal_blocks():
 
 
 def test_box_behnken_is_more_informative_per_run_than_all_pairs():
-    from optim.rsm import model_matrix, model_terms
+    from optim.doe.rsm import model_matrix, model_terms
 
     # k = 6: 48 + 6 runs against the 60 + 6 all-pairs construction; per-run D-efficiency
     # of the full quadratic |A'A|^(1/p) / n: 0.234 against 0.121
@@ -297,8 +297,8 @@ def test_practical_alpha(k):
 
 @pytest.mark.parametrize("k,runs", [(5, 16), (6, 32), (7, 64), (8, 64)])
 def test_resolution_v_cube(k, runs):
-    from optim.doe import fractional_factorial
-    from optim.rsm import model_matrix, model_terms
+    from optim.doe.designs import fractional_factorial
+    from optim.doe.rsm import model_matrix, model_terms
 
     F = fractional_factorial(k)
     assert F.shape == (runs, k) and len({tuple(r) for r in F}) == runs

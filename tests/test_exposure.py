@@ -7,8 +7,7 @@ import numpy as np
 import pytest
 
 from optim import InvalidInputError
-from optim.comfort import weighting
-from optim.exposure import (
+from optim.comfort.exposure import (
     HGCZ_B1,
     HGCZ_B2,
     K_FACTORS,
@@ -16,6 +15,7 @@ from optim.exposure import (
     health_guidance,
     vibration_total_value,
 )
+from optim.comfort.metrics import weighting
 
 
 def test_k_factors_of_the_standard():

@@ -7,13 +7,13 @@ import numpy as np
 import pytest
 
 from optim import get_preset
-from optim._tree import Cx, ratios
-from optim.design import DESIGN_VARIABLES, Design, component_parameters
-from optim.isolator import equilibrium_angles
-from optim.model import DOF_NAMES, SystemParameters
-from optim.nlp import DEFAULT_SEPARATION, DesignNLP, solve_nlp
-from optim.objectives import Objective, objective_values
-from optim.problem import DesignProblem
+from optim.physics.design import DESIGN_VARIABLES, Design, component_parameters
+from optim.physics.isolator import equilibrium_angles
+from optim.physics.model import DOF_NAMES, SystemParameters
+from optim.physics.tree import Cx, ratios
+from optim.problem.design_problem import DesignProblem
+from optim.problem.objectives import Objective, objective_values
+from optim.solvers.nlp import DEFAULT_SEPARATION, DesignNLP, solve_nlp
 
 PRE = get_preset("study-calibrated")
 # numpy functions that accept complex arguments, for the complex-step derivative
@@ -151,7 +151,7 @@ def test_bounds_only_soft_basin_falls_with_the_load_margin():
     optimum sits on the singular QZS point itself and is not reproducible.)"""
     import dataclasses
 
-    from optim.constraints import ConstraintSettings
+    from optim.problem.constraints import ConstraintSettings
 
     values = {}
     for margin in (0.01, 0.001):

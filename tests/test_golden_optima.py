@@ -10,9 +10,9 @@ a wrong basin shows as such. Regenerate with ``python bench/optimum.py``.
 import pytest
 
 from optim import get_preset
-from optim.baseline import solve_differential_evolution
-from optim.catalogue import catalogue
-from optim.nlp import solve_nlp
+from optim.problem.catalogue import catalogue
+from optim.solvers.baseline import solve_differential_evolution
+from optim.solvers.nlp import solve_nlp
 
 pytestmark = pytest.mark.golden
 
@@ -48,8 +48,8 @@ GOLDEN_METHODS = {"ga": 0.431347, "rsm-qp": 1.141424, "taguchi": 0.353478}
 
 
 def _default(method):
-    from optim.optimise import optimise
-    from optim.problem import DesignProblem
+    from optim.problem.design_problem import DesignProblem
+    from optim.solvers.dispatch import optimise
 
     return optimise(DesignProblem(preset=get_preset("study-calibrated")), method)
 
@@ -57,8 +57,8 @@ def _default(method):
 @pytest.mark.parametrize("kind", ["weighted_rms", "vdv"])
 def test_comfort_kinds_share_the_a8_optimum(kind):
     """a_w, VDV and A(8) are monotone in a_w^2: one optimal design."""
-    from optim.objectives import Objective
-    from optim.problem import DesignProblem
+    from optim.problem.design_problem import DesignProblem
+    from optim.problem.objectives import Objective
 
     pre = get_preset("study-calibrated")
     a8 = solve_nlp(catalogue(pre)["A(8), constrained"])
@@ -79,10 +79,10 @@ def test_ga_default_request_is_seeded_and_above_the_reference():
 
 
 def test_taguchi_default_request_is_the_best_of_its_runs():
-    from optim.constraints import STUDY_REGION
-    from optim.design import TAGUCHI_RUN1
-    from optim.doe import assign_levels
-    from optim.response import value_at
+    from optim.doe.designs import assign_levels
+    from optim.physics.design import TAGUCHI_RUN1
+    from optim.physics.response import value_at
+    from optim.problem.constraints import STUDY_REGION
 
     res = _default("taguchi")
     # independent: the eight runs of the L8 over the study's region, each
@@ -106,14 +106,14 @@ def test_rsm_qp_default_request_minimises_its_surface():
     import numpy as np
 
     res = _default("rsm-qp")
-    from optim.constraints import STUDY_REGION
+    from optim.problem.constraints import STUDY_REGION
 
     coded = np.array([res.stats["coded"][n] for n in STUDY_REGION])
     pred = res.stats["predicted"]
     # independent: the fitted quadratic's minimum over a seeded sample of the
     # coded box cannot be below the QP's optimum
-    from optim.doe import DesignSpace, Factor
-    from optim.experiments import build_design, rsm_on_model
+    from optim.doe.designs import DesignSpace, Factor
+    from optim.doe.experiments import build_design, rsm_on_model
 
     space = DesignSpace(
         tuple(Factor(name=n, low=lo, high=hi) for n, (lo, hi) in STUDY_REGION.items())

@@ -1,4 +1,15 @@
-"""Tooling checks: import layers (STYLE.md "Imports flow one way") and one version source."""
+"""Tooling checks: import layers (STYLE.md "Imports flow one way") and one version source.
+
+Two rules for :mod:`optim`, both from its import statements (any depth, also
+inside functions):
+
+* a package may import only from packages on a strictly lower layer
+  (:data:`PACKAGE_LAYERS`; ``doe`` is two layers: its designs, response
+  surfaces and Taguchi analysis sit below the physics-free core, and its
+  experiments, which evaluate designs on the model, above the problem);
+* inside a package, a module may import only modules on a lower layer of
+  :data:`MODULE_LAYERS`.
+"""
 
 import ast
 import importlib.metadata
@@ -11,101 +22,172 @@ import optim
 ROOT = Path(__file__).resolve().parents[1]
 OPTIM = ROOT / "optim"
 
-# Each module of optim on a layer; a module may import only from strictly lower layers.
-LAYERS: dict[str, int] = {
-    "errors": 0,
-    "_math": 0,
-    "_kernel": 0,
-    "_validate": 1,
-    "_tree": 1,
-    "_compiled": 1,
-    # leaves: components, weightings, roads, designs, S/N analysis
-    "cushion": 2,
-    "isolator": 2,
-    "model": 2,
-    "comfort": 2,
-    "road": 2,
-    "doe": 2,
-    "taguchi": 2,
-    "design": 3,
-    "response": 3,
-    "timedomain": 3,
-    "exposure": 3,
-    "rsm": 3,
-    "constraints": 4,
-    "objectives": 4,
-    "presets": 4,
-    "ride": 4,
-    "plotting": 4,
-    "population": 4,
-    "result": 5,
-    "calibrate": 5,
-    "evaluate": 5,
-    "experiments": 5,
-    "scenarios": 5,
-    "travel": 5,
-    "problem": 6,
-    "qp": 6,
-    "nlp": 7,
-    "ga": 7,
-    "baseline": 7,
-    "catalogue": 7,
+#: Each group of optim on a layer; a group imports only from lower ones.
+PACKAGE_LAYERS: dict[str, int] = {
+    "ground": 0,  # errors, numerics, validation
+    "physics": 1,
+    "doe core": 2,
+    "comfort": 3,
+    "problem": 4,
+    "doe experiments": 5,
+    "solvers": 6,
     "robust": 7,
-    "optimise": 8,
-    "robust_nlp": 8,
-    "robust_taguchi": 8,
-    "sweep": 8,
-    "study": 9,
-    "robust_study": 9,
-    "pareto": 9,
-    "readme": 10,
+    "reports": 8,
+}
+
+#: Each module of optim on a layer; inside its package a module imports only lower ones.
+MODULE_LAYERS: dict[str, int] = {
+    "errors": 0,
+    "numerics": 0,
+    "validation": 1,
+    "physics.kernel": 0,
+    "physics.tree": 0,
+    "physics.compiled": 1,
+    "physics.cushion": 1,
+    "physics.isolator": 1,
+    "physics.model": 1,
+    "physics.design": 2,
+    "physics.response": 2,
+    "physics.timedomain": 2,
+    "physics.presets": 3,
+    "physics.calibrate": 4,
+    "physics.evaluate": 4,
+    "doe.designs": 0,
+    "doe.taguchi": 0,
+    "doe.rsm": 1,
+    "doe.experiments": 2,
+    "comfort.metrics": 0,
+    "comfort.road": 0,
+    "comfort.exposure": 1,
+    "comfort.ride": 1,
+    "problem.constraints": 0,
+    "problem.objectives": 0,
+    "problem.result": 1,
+    "problem.design_problem": 2,
+    "problem.catalogue": 3,
+    "solvers.qp": 0,
+    "solvers.ga": 0,
+    "solvers.baseline": 0,
+    "solvers.nlp": 0,
+    "solvers.dispatch": 1,
+    "robust.population": 0,
+    "robust.scenarios": 0,
+    "robust.travel": 0,
+    "robust.problem": 1,
+    "robust.nlp": 2,
+    "robust.crossed": 2,
+    "robust.sweep": 2,
+    "robust.pareto": 3,
+    "robust.comparison": 3,
+    "reports.plotting": 0,
+    "reports.study": 1,
+    "reports.markdown": 2,
 }
 FORBIDDEN = ("fastapi", "pydantic", "pydantic_settings", "starlette", "uvicorn", "service")
 
 
-def _imports(path: Path) -> set[str]:
-    """Every module a file imports, at any depth (also inside functions)."""
+def group(module: str) -> str:
+    """The layer group of an optim module given without the ``optim.`` prefix."""
+    if "." not in module:
+        return "ground"
+    package = module.split(".")[0]
+    if package == "doe":
+        return "doe experiments" if module == "doe.experiments" else "doe core"
+    return package
+
+
+def module_name(path: Path) -> str:
+    rel = path.relative_to(OPTIM).with_suffix("")
+    return ".".join(rel.parts)
+
+
+def imports(path: Path, package: str = "optim") -> set[str]:
+    """Every module a file imports, at any depth (also inside functions).
+
+    ``from optim.physics import compiled`` counts as importing the module
+    ``optim.physics.compiled`` when that is a module, else the package.
+    """
     out = set()
     for node in ast.walk(ast.parse(path.read_text())):
         if isinstance(node, ast.Import):
             out |= {a.name for a in node.names}
         elif isinstance(node, ast.ImportFrom):
-            if node.level:  # relative: from .x import y, from . import x
+            if node.level:
+                here = path.relative_to(ROOT).with_suffix("").parts
+                parent = here[: len(here) - node.level]
+                if path.name == "__init__.py":
+                    parent = here[: len(here) - node.level + 1]
+                base = ".".join([*parent, *([node.module] if node.module else [])])
+            else:
                 base = node.module or ""
-                out |= {f"optim.{base}"} if base else {f"optim.{a.name}" for a in node.names}
-            elif node.module:
-                out.add(node.module)
+            for a in node.names:
+                candidate = f"{base}.{a.name}"
+                if (ROOT / Path(*candidate.split("."))).with_suffix(".py").exists():
+                    out.add(candidate)
+                else:
+                    out.add(base)
     return out
 
 
-MODULES = sorted(p.stem for p in OPTIM.glob("*.py") if p.stem != "__init__")
+MODULES = sorted(module_name(p) for p in OPTIM.rglob("*.py") if p.name != "__init__.py")
 
 
 def test_every_module_has_a_layer():
-    assert set(MODULES) == set(LAYERS), "place new modules of optim in LAYERS"
+    assert set(MODULES) == set(MODULE_LAYERS), "place new modules of optim in MODULE_LAYERS"
+
+
+def violations(name: str, path: Path) -> list[str]:
+    """Why the imports of module ``optim.<name>`` at ``path`` break the layers."""
+    out = []
+    for mod in imports(path):
+        top = mod.split(".")[0]
+        if top in FORBIDDEN:
+            out.append(f"optim.{name} imports {mod}")
+        if top != "optim":
+            continue
+        dep = mod.removeprefix("optim.")
+        if dep not in MODULE_LAYERS:
+            out.append(f"optim.{name} imports the package face {mod}")
+        elif group(dep) == group(name):
+            if MODULE_LAYERS[dep] >= MODULE_LAYERS[name]:
+                out.append(
+                    f"optim.{name} (layer {MODULE_LAYERS[name]}) imports optim.{dep} "
+                    f"(layer {MODULE_LAYERS[dep]}) of its own package"
+                )
+        elif PACKAGE_LAYERS[group(dep)] >= PACKAGE_LAYERS[group(name)]:
+            out.append(f"optim.{name} ({group(name)}) imports optim.{dep} ({group(dep)}), above")
+    return out
 
 
 @pytest.mark.parametrize("name", MODULES)
 def test_no_module_imports_a_layer_above_its_own(name):
-    for mod in _imports(OPTIM / f"{name}.py"):
-        top = mod.split(".")[0]
-        assert top not in FORBIDDEN, f"optim.{name} imports {mod}"
-        if top == "optim" and mod != "optim":
-            dep = mod.split(".")[1]
-            assert LAYERS[dep] < LAYERS[name], (
-                f"optim.{name} (layer {LAYERS[name]}) imports optim.{dep} (layer {LAYERS[dep]})"
-            )
-        assert mod != "optim", f"optim.{name} imports the package itself"
+    assert violations(name, OPTIM / Path(*name.split(".")).with_suffix(".py")) == []
+
+
+def test_package_faces_import_nothing_of_their_own():
+    """Subpackage faces are documentation; only ``optim/__init__.py`` re-exports."""
+    for face in OPTIM.glob("*/__init__.py"):
+        assert not [m for m in imports(face) if m.startswith("optim")], face
 
 
 def test_the_layer_check_can_fail(tmp_path):
-    bad = tmp_path / "bad.py"
-    bad.write_text("def f():\n    from .study import run_study\n    import fastapi\n")
-    assert {"optim.study", "fastapi"} <= _imports(bad)
+    probe = tmp_path / "probe.py"
+    probe.write_text(
+        "import fastapi\nfrom optim.physics.design import Design\n"
+        "def f():\n    from optim.reports.study import run_study\n"
+        "from optim.physics import presets\nimport optim\n"
+    )
+    found = violations("physics.model", probe)
+    assert any("fastapi" in v for v in found)
+    assert any("optim.reports.study (reports), above" in v for v in found)
+    assert any("optim.physics.design (layer 2) of its own package" in v for v in found)
+    assert any("optim.physics.presets (layer 3)" in v for v in found)
+    assert any("package face optim" in v for v in found)
+    assert "optim.reports.study imports fastapi" in violations("reports.study", probe)
 
 
 def test_one_version_source():
     assert optim.__version__ == importlib.metadata.version("seatopt")
     literal = f'"{optim.__version__}"'
-    for path in [*OPTIM.glob("*.py"), *(ROOT / "service").glob("*.py")]:
+    for path in [*OPTIM.rglob("*.py"), *(ROOT / "service").rglob("*.py")]:
         assert literal not in path.read_text(), f"{path.name} writes the version again"

@@ -15,7 +15,7 @@ from optim import (
     frequency_response_direct,
     get_preset,
 )
-from optim.model import dof_index
+from optim.physics.model import dof_index
 
 BASE = get_preset("literature").parameters
 

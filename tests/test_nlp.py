@@ -6,11 +6,11 @@ import numpy as np
 import pytest
 
 from optim import get_preset
-from optim.constraints import ConstraintSettings
-from optim.ga import solve_ga
-from optim.nlp import DesignNLP, solve_nlp
-from optim.objectives import Objective
-from optim.problem import DesignProblem
+from optim.problem.constraints import ConstraintSettings
+from optim.problem.design_problem import DesignProblem
+from optim.problem.objectives import Objective
+from optim.solvers.ga import solve_ga
+from optim.solvers.nlp import DesignNLP, solve_nlp
 
 PRE = get_preset("study-calibrated")
 

@@ -4,10 +4,10 @@ import numpy as np
 import pytest
 
 from optim import get_preset
-from optim.pareto import DOMINANCE_TOL, compare_fronts, hypervolume
-from optim.population import Population
-from optim.robust import robust_problem
-from optim.scenarios import Scenario, ScenarioMix
+from optim.robust.pareto import DOMINANCE_TOL, compare_fronts, hypervolume
+from optim.robust.population import Population
+from optim.robust.problem import robust_problem
+from optim.robust.scenarios import Scenario, ScenarioMix
 
 PRE = get_preset("study-calibrated")
 

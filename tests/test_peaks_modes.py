@@ -3,7 +3,7 @@ import pytest
 
 from optim import band_peak, find_peaks, frequency_response, modes, value_at
 from optim.errors import InvalidInputError
-from optim.response import frequency_grid
+from optim.physics.response import frequency_grid
 
 
 def test_peaks_refined_to_better_than_a_millihertz(run1_params):
@@ -50,7 +50,7 @@ def test_modes_of_a_lightly_damped_system_match_response_peaks(literature):
 
 
 def test_mode_shape_is_an_eigenvector(run1_params):
-    from optim.model import state_space
+    from optim.physics.model import state_space
 
     A = state_space(run1_params).A
     lam, vec = np.linalg.eig(A)

@@ -7,7 +7,7 @@ import pytest
 from scipy.integrate import quad
 
 from optim import InvalidInputError, get_preset
-from optim.population import (
+from optim.robust.population import (
     DEFAULT_DISTRIBUTION,
     HUMAN_PARAMETERS,
     NHANES_BODY_MASS,
@@ -17,7 +17,7 @@ from optim.population import (
     default_population,
     occupant_preset,
 )
-from optim.scenarios import DEFAULT_MIX, Scenario, ScenarioMix, scenario_grid
+from optim.robust.scenarios import DEFAULT_MIX, Scenario, ScenarioMix, scenario_grid
 
 PRE = get_preset("study-calibrated")
 

@@ -6,9 +6,9 @@ import numpy as np
 import pytest
 
 from optim import TAGUCHI_RUN1, Design, InfeasibleDesignError, find_peaks, get_preset, value_at
-from optim.calibrate import STUDY_BOUNDS, STUDY_TARGETS, calibrate_to_study
 from optim.errors import InvalidInputError
-from optim.presets import STUDY_CALIBRATED_FIT
+from optim.physics.calibrate import STUDY_BOUNDS, STUDY_TARGETS, calibrate_to_study
+from optim.physics.presets import STUDY_CALIBRATED_FIT
 
 
 def test_literature_preset_uses_run1_components(literature):

@@ -5,9 +5,9 @@ import itertools
 import numpy as np
 import pytest
 
-from optim.doe import DesignSpace, Factor, central_composite
-from optim.qp import QuadraticProgram, optimise_surface, solve_quadratic
-from optim.rsm import ResponseSurface
+from optim.doe.designs import DesignSpace, Factor, central_composite
+from optim.doe.rsm import ResponseSurface
+from optim.solvers.qp import QuadraticProgram, optimise_surface, solve_quadratic
 
 G = np.linspace(-1, 1, 161)
 GRID3 = np.array(list(itertools.product(G, G, G)))

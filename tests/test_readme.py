@@ -1,4 +1,4 @@
-"""The README's generated sections are what the program prints (optim.readme)."""
+"""The README's generated sections are what the program prints (optim.reports.markdown)."""
 
 import difflib
 from pathlib import Path
@@ -6,8 +6,8 @@ from pathlib import Path
 import pytest
 
 from optim import InvalidInputError
-from optim.readme import SECTIONS, fill_sections, stale_sections, study_sections
-from optim.study import run_study
+from optim.reports.markdown import SECTIONS, fill_sections, stale_sections, study_sections
+from optim.reports.study import run_study
 
 README = Path(__file__).resolve().parents[1] / "README.md"
 

@@ -6,8 +6,8 @@ import pytest
 from scipy.signal import welch
 
 from optim import InvalidInputError
-from optim.ride import ride_comfort, simulate_ride
-from optim.road import (
+from optim.comfort.ride import ride_comfort, simulate_ride
+from optim.comfort.road import (
     ROAD_CLASSES,
     class_bounds,
     class_gd0,

@@ -8,13 +8,13 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from optim import TAGUCHI_RUN1, get_preset
-from optim.baseline import solve_differential_evolution
-from optim.ga import solve_ga
-from optim.objectives import Objective, objective_values
-from optim.population import Population, default_population
-from optim.robust import assess, robust_problem
-from optim.robust_nlp import RobustNLP, solve_robust_nlp
-from optim.scenarios import DEFAULT_MIX, Scenario, ScenarioMix
+from optim.problem.objectives import Objective, objective_values
+from optim.robust.nlp import RobustNLP, solve_robust_nlp
+from optim.robust.population import Population, default_population
+from optim.robust.problem import assess, robust_problem
+from optim.robust.scenarios import DEFAULT_MIX, Scenario, ScenarioMix
+from optim.solvers.baseline import solve_differential_evolution
+from optim.solvers.ga import solve_ga
 
 PRE = get_preset("study-calibrated")
 ISO = ("bar_length", "spring_stiffness", "theta_deg")

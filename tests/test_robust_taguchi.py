@@ -4,11 +4,11 @@ import numpy as np
 import pytest
 
 from optim import get_preset
-from optim.constraints import STUDY_REGION
-from optim.objectives import Objective, objective_values
-from optim.population import occupant_preset
-from optim.robust import robust_problem
-from optim.robust_taguchi import crossed_array
+from optim.problem.constraints import STUDY_REGION
+from optim.problem.objectives import Objective, objective_values
+from optim.robust.crossed import crossed_array
+from optim.robust.population import occupant_preset
+from optim.robust.problem import robust_problem
 
 PRE = get_preset("study-calibrated")
 

@@ -7,8 +7,8 @@ import statsmodels.formula.api as smf
 from statsmodels.stats.anova import anova_lm
 
 from optim import InvalidInputError
-from optim.doe import DesignSpace, Factor, central_composite
-from optim.rsm import ResponseSurface, model_terms, sequential_model_ss
+from optim.doe.designs import DesignSpace, Factor, central_composite
+from optim.doe.rsm import ResponseSurface, model_terms, sequential_model_ss
 
 # Montgomery, Design and Analysis of Experiments (8th ed., Wiley 2013),
 # Example 11.2: chemical process yield, CCD in two coded factors with five
@@ -105,7 +105,7 @@ def test_montgomery_example_values():
     rs = ResponseSurface("quadratic").fit(MONTGOMERY_X, MONTGOMERY_Y)
     # Design-Expert's notation, as its ANOVA and coefficient tables print the terms
     assert rs.term_names_ == ["Intercept", "A", "B", "AB", "A²", "B²"]
-    from optim.rsm import model_terms, term_name
+    from optim.doe.rsm import model_terms, term_name
 
     cubic = [term_name(e, "ABC") for e in model_terms(3, "cubic")]
     assert {"ABC", "A²B", "AB²", "A³"} <= set(cubic) and "A*B" not in cubic
@@ -171,7 +171,7 @@ def test_exact_recovery_of_a_known_quadratic():
     assert rs.diagnostics() is None
     # actual-unit coefficients predict the same surface in actual units
     Z = space.decode(np.random.default_rng(0).uniform(-1.5, 1.5, (20, 3)))
-    from optim.rsm import model_matrix
+    from optim.doe.rsm import model_matrix
 
     np.testing.assert_allclose(
         model_matrix(Z, rs.terms_) @ rs.actual_coef_, rs.predict(space.code(Z)), rtol=1e-9
@@ -229,3 +229,31 @@ def test_bad_fits(X, y, field, msg):
 def test_predict_before_fit_raises():
     with pytest.raises(InvalidInputError, match="fit"):
         ResponseSurface().predict(np.zeros((1, 2)))
+
+
+@pytest.mark.parametrize("noise", [0.0, 1.0, 4.0])
+def test_constant_response_has_no_f_test_at_rounding_level_noise(noise):
+    """A response constant up to a few ulps: no variation to test, on every CPU.
+
+    Model SS came out -6e-32 (F = -1.0) on one machine: zero must be judged
+    relative to the response's scale, not exactly.
+    """
+    X = np.array([[-1, -1], [1, -1], [-1, 1], [1, 1], [0, 0]], dtype=float)
+    eps = np.finfo(float).eps
+    y = 3.7 * (1.0 + noise * eps * np.array([1.0, -1.0, 0.5, 0.0, -0.5]))
+    rs = ResponseSurface("linear").fit(X, y)
+    table = rs.anova()
+    model = next(r for r in table.rows if r.source == "Model")
+    assert model.ss >= 0.0
+    assert model.f is None and model.p is None
+    assert any("not estimable" in n for n in table.notes)
+    fs = rs.fit_statistics()
+    assert fs.adequate_precision is None and fs.pred_r2 is None
+
+
+def test_small_real_variation_on_a_large_mean_is_still_tested():
+    """The rounding floor does not swallow real variation: 1e-6 on a mean of 1e3."""
+    X = np.array([[-1, -1], [1, -1], [-1, 1], [1, 1], [0, 0], [0, 0]], dtype=float)
+    y = 1e3 + 1e-6 * np.array([1.0, 3.0, 2.0, 5.0, 2.5, 2.9])
+    model = next(r for r in ResponseSurface("linear").fit(X, y).anova().rows if r.source == "Model")
+    assert model.f is not None and model.f > 0

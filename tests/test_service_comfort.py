@@ -5,9 +5,9 @@ import pytest
 from fastapi.testclient import TestClient
 
 from optim import get_preset
-from optim.comfort import weighting
-from optim.objectives import Objective, objective_values
-from optim.ride import ride_comfort
+from optim.comfort.metrics import weighting
+from optim.comfort.ride import ride_comfort
+from optim.problem.objectives import Objective, objective_values
 from service.app import create_app
 
 

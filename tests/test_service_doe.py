@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 from fastapi.testclient import TestClient
 
-from optim.study import STUDY_RSM_BOUNDS, TAGUCHI_LEVELS, run_taguchi_study
+from optim.reports.study import STUDY_RSM_BOUNDS, TAGUCHI_LEVELS, run_taguchi_study
 from service.app import create_app
 from tests.test_rsm import MONTGOMERY_X, MONTGOMERY_Y
 
@@ -38,8 +38,8 @@ def test_doe_ccd_evaluated_on_the_model(client):
     assert flat <= {"wall_clearance", "cushion_compression", "thickness_ratio"}
     assert "cushion_compression" in flat
     from optim import get_preset
-    from optim.constraints import evaluate_constraints
-    from optim.design import TAGUCHI_RUN1
+    from optim.physics.design import TAGUCHI_RUN1
+    from optim.problem.constraints import evaluate_constraints
 
     d = TAGUCHI_RUN1.replace(**dict(zip(body["factors"], body["actual"][0], strict=True)))
     expected = [
@@ -143,7 +143,7 @@ def test_taguchi_measured_responses_with_replicates(client):
             "responses": [[10.0, 10.2], [9.0, 9.5], [11.0, 10.1], [10.0, 10.4]],
         },
     ).json()
-    from optim.taguchi import sn_ratio
+    from optim.doe.taguchi import sn_ratio
 
     assert tg["sn_db"] == pytest.approx(
         sn_ratio(

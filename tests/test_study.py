@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from optim.study import STUDY_RSM_BOUNDS, TAGUCHI_LEVELS, run_rsm_study, run_taguchi_study
+from optim.reports.study import STUDY_RSM_BOUNDS, TAGUCHI_LEVELS, run_rsm_study, run_taguchi_study
 
 
 @pytest.fixture(scope="module")
@@ -48,7 +48,7 @@ def test_taguchi_golden_values(tag):
 
 
 def test_nlp_beats_every_method_on_the_same_objective(calibrated, rsm, tag):
-    from optim.study import run_optimisation_study
+    from optim.reports.study import run_optimisation_study
 
     rows = {
         r.method.split(" (")[0] if r.method.startswith("RSM") else r.method: r

@@ -1,4 +1,4 @@
-"""Sweeps (optim.sweep): samplers, the table against the robust problem's own batched
+"""Sweeps (optim.robust.sweep): samplers, the table against the robust problem's own batched
 evaluation, chunking and executor independence (in-process vs a real Dask
 LocalCluster with two worker processes), Parquet output, cancellation."""
 
@@ -9,9 +9,9 @@ import pytest
 
 from optim import DESIGN_VARIABLES, InvalidInputError, get_preset
 from optim.errors import Cancelled
-from optim.population import default_population
-from optim.robust import robust_problem
-from optim.sweep import sample_design, sweep, sweep_columns
+from optim.robust.population import default_population
+from optim.robust.problem import robust_problem
+from optim.robust.sweep import sample_design, sweep, sweep_columns
 
 FREE = DESIGN_VARIABLES
 

@@ -2,8 +2,8 @@ import numpy as np
 import pytest
 
 from optim import InvalidInputError
-from optim.doe import orthogonal_array
-from optim.taguchi import analyse, sn_ratio
+from optim.doe.designs import orthogonal_array
+from optim.doe.taguchi import analyse, sn_ratio
 
 
 def test_sn_ratio_formulas():

@@ -58,8 +58,8 @@ def test_modal_propagation_is_dlsims_recursion(preset, method, signal, monkeypat
     block size is shrunk so the record spans several blocks, and the bump's
     response decays for 11 s towards zero (where the guard acts)."""
     import optim
-    from optim import timedomain as td
-    from optim.road import road_profile
+    from optim.comfort.road import road_profile
+    from optim.physics import timedomain as td
 
     params = optim.resolve_parameters(preset)
     dt = 1 / 400

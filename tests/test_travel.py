@@ -4,11 +4,11 @@ import numpy as np
 import pytest
 
 from optim import TAGUCHI_RUN1, get_preset
-from optim.model import assemble
-from optim.response import frequency_response
-from optim.road import road_profile
-from optim.timedomain import simulate
-from optim.travel import travel_ratios, travel_rms
+from optim.comfort.road import road_profile
+from optim.physics.model import assemble
+from optim.physics.response import frequency_response
+from optim.physics.timedomain import simulate
+from optim.robust.travel import travel_ratios, travel_rms
 
 PRE = get_preset("study-calibrated")
 

@@ -65,7 +65,7 @@ def list_presets() -> list[PresetOut]:
 def design_space() -> DesignSpaceOut:
     """The design variables (symbols, units, default bounds, baseline) and the design
     constraints with their default bounds."""
-    from optim.constraints import ConstraintSettings, evaluate_constraints
+    from optim.problem.constraints import ConstraintSettings, evaluate_constraints
 
     fields = DesignIn.model_fields
     units = {"spring_stiffness": "N/m", "theta_deg": "deg"}

@@ -1,0 +1,19 @@
+"""Elementary functions for formulas written once for numpy and CasADi.
+
+Component and constraint formulas take a ``xp`` namespace so the same code
+evaluates numbers (:data:`NUMPY`, the default) or builds CasADi expressions
+(the namespace :mod:`optim.solvers.nlp` passes; CasADi is imported only there).
+"""
+
+from __future__ import annotations
+
+from types import SimpleNamespace
+
+import numpy as np
+
+__all__ = ["NUMPY"]
+
+#: numpy elementary functions.
+NUMPY = SimpleNamespace(
+    sin=np.sin, cos=np.cos, tan=np.tan, acos=np.arccos, asin=np.arcsin, sqrt=np.sqrt, cbrt=np.cbrt
+)

@@ -1,0 +1,314 @@
+"""The comparison that matters: the nominal optimum against the robust one.
+
+:func:`compare_robust` solves, with the robust NLP (:mod:`optim.robust.nlp`):
+
+* the *nominal* optimum: the same objective, scenario mix and constraints
+  for the preset's own occupant only (what seatopt optimised before);
+* the *robust* optimum: every occupant of the population;
+
+then evaluates both designs for every occupant and scenario
+(:func:`~optim.robust.problem.assess`): worst and mean objective, worst travel
+against the half stroke, feasibility per occupant, and what robustness costs
+at the nominal occupant (the robust design's objective there over the
+nominal design's). Optionally the GA baseline on the robust problem and the
+Taguchi crossed array (:mod:`optim.robust.crossed`) for comparison.
+:meth:`RobustComparison.format` is what ``seatopt robust`` prints.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import time
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from optim.errors import Cancelled
+from optim.problem.result import SolveResult
+from optim.robust.crossed import CrossedArrayResult, crossed_array
+from optim.robust.nlp import ROBUST_SCREENING, RobustNLP
+from optim.robust.problem import Assessment, RobustProblem, assess
+from optim.solvers.ga import solve_ga
+
+__all__ = ["RobustComparison", "compare_robust"]
+
+
+@dataclass(frozen=True, slots=True)
+class RobustComparison:
+    """Nominal and robust optima evaluated on the whole population and mix.
+
+    Attributes
+    ----------
+    problem : RobustProblem
+    nominal, robust : SolveResult
+        The NLP optima for the nominal occupant and for the population.
+    nominal_assessment, robust_assessment : Assessment or None
+        Both designs for every occupant and scenario (None when a solve was
+        stopped before it had a design).
+    cost_at_nominal : float
+        Robust design's measure at the nominal occupant over the nominal
+        design's, minus one (e.g. 0.05: 5 % worse); NaN without both.
+    ga : SolveResult or None
+        The GA on the robust problem.
+    taguchi : CrossedArrayResult or None
+    """
+
+    problem: RobustProblem
+    nominal: SolveResult
+    robust: SolveResult
+    nominal_assessment: Assessment | None
+    robust_assessment: Assessment | None
+    cost_at_nominal: float
+    ga: SolveResult | None
+    taguchi: CrossedArrayResult | None
+
+    def as_dict(self) -> dict[str, Any]:
+        """JSON-ready summary."""
+        from optim.solvers.dispatch import result_dict
+
+        out = {
+            "objective": self.robust.objective_name,
+            "nominal": result_dict(self.nominal),
+            "robust": result_dict(self.robust),
+            "nominal_assessment": (
+                None if self.nominal_assessment is None else self.nominal_assessment.as_dict()
+            ),
+            "robust_assessment": (
+                None if self.robust_assessment is None else self.robust_assessment.as_dict()
+            ),
+            "cost_at_nominal": (
+                float(self.cost_at_nominal) if np.isfinite(self.cost_at_nominal) else None
+            ),
+            "ga": None if self.ga is None else result_dict(self.ga),
+            "taguchi": None,
+        }
+        if self.taguchi is not None:
+            t = self.taguchi
+            out["taguchi"] = {
+                "array": t.array,
+                "sn_db": [float(v) for v in t.sn],
+                "best_run": t.best_run,
+                "predicted": t.predicted,
+                "confirmation": t.confirmation.as_dict(),
+                "unbuildable": t.unbuildable,
+            }
+        return out
+
+    def format(self) -> str:
+        """The comparison as printed by ``seatopt robust``."""
+        rp = self.problem
+        na, ra = self.nominal_assessment, self.robust_assessment
+        if na is None or ra is None:
+            return (
+                f"robust design: {self.robust.objective_name}\nno comparison: nominal NLP "
+                f"{self.nominal.status} ({self.nominal.message}), robust NLP "
+                f"{self.robust.status} ({self.robust.message})"
+            )
+        kind = rp.base.objective.kind
+        unit = {"a8": "m/s^2", "weighted_rms": "m/s^2", "vdv": "m/s^1.75"}.get(kind, "")
+        lim = na.travel_limits[0] * 1e3
+        lines = [
+            f"robust design: {self.robust.objective_name}",
+            f"population: {len(rp.population)} occupants "
+            f"{min(rp.population.body_masses):.1f}-{max(rp.population.body_masses):.1f} kg "
+            f"(seat-supported fraction {rp.population.seat_fraction:g}); scenarios: "
+            + "; ".join(f"{s.label} w={s.weight:g}" for s in rp.scenarios.scenarios),
+            f"{kind} per occupant (worst over scenarios, {unit}), worst suspension travel "
+            f"{rp.travel.sigmas:g} sigma (mm, limit {lim:.1f}), feasible:",
+            f"{'occupant':<24} {'load kg':>8} | {'nominal':>8} {'travel':>7} {'ok':>3} | "
+            f"{'robust':>8} {'travel':>7} {'ok':>3}",
+        ]
+        loads = [p.preset.supported_mass for p in rp.problems]
+
+        def cells(a: Assessment, o: int) -> str:
+            j = a.objective[o][rp.active_scenarios]
+            t = a.travel[o, rp.active_scenarios, 0]
+            jv = f"{np.max(j):8.4f}" if np.isfinite(j).all() else f"{'n/a':>8}"
+            tv = f"{np.max(t) * 1e3:7.2f}" if np.isfinite(t).all() else f"{'n/a':>7}"
+            return f"{jv} {tv} {'yes' if a.feasible[o] else 'NO':>3}"
+
+        for o, label in enumerate(na.occupants):
+            lines.append(f"{label:<24} {loads[o]:8.1f} | {cells(na, o)} | {cells(ra, o)}")
+
+        def fmt(v: float) -> str:
+            return "n/a" if not np.isfinite(v) else f"{v:.4f}"
+
+        def worst(a: Assessment) -> str:
+            if all(a.buildable):
+                return fmt(a.worst)
+            ok = np.array(a.buildable)
+            return (
+                f"n/a (the isolators snap through for {int((~ok).sum())} of {ok.size} "
+                f"occupants; {fmt(float(np.max(a.objective[ok][:, rp.active_scenarios])))}"
+                " over the others)"
+            )
+
+        lines += [
+            f"worst {kind}: nominal design {worst(na)}, robust design {worst(ra)}",
+            f"mean {kind} (quadrature weights x scenario weights): nominal design "
+            f"{fmt(na.expected)}, robust design {fmt(ra.expected)}",
+            f"worst suspension travel: nominal design {fmt(na.worst_travel * 1e3)} mm"
+            + ("" if all(na.buildable) else " (of the occupants it carries)")
+            + ", robust "
+            f"design {fmt(ra.worst_travel * 1e3)} mm (limit {lim:.1f} mm)",
+            f"feasible occupants: nominal design {sum(na.feasible)}/{len(na.feasible)}, robust "
+            f"design {sum(ra.feasible)}/{len(ra.feasible)}",
+            f"at the nominal occupant ({rp.population.reference(rp.base.preset):.1f} kg) per "
+            "scenario: nominal design "
+            + ", ".join(f"{v:.4f}" for v in na.nominal)
+            + "; robust design "
+            + ", ".join(f"{v:.4f}" for v in ra.nominal),
+            f"cost of robustness at the nominal occupant: {100 * self.cost_at_nominal:+.2f} % "
+            f"({rp.measure} over the scenarios)",
+            f"robust NLP: {self.robust.status}, {self.robust.evaluations} evaluations, "
+            f"{self.robust.wall_time:.1f} s; nominal NLP: {self.nominal.status}, "
+            f"{self.nominal.wall_time:.1f} s",
+        ]
+        if self.ga is not None:
+            lines.append(
+                f"GA on the robust problem: {self.ga.status}, objective "
+                f"{fmt(self.ga.objective if self.ga.objective is not None else np.nan)}"
+                f", {self.ga.evaluations} evaluations, {self.ga.wall_time:.1f} s"
+            )
+        if self.taguchi is not None:
+            t = self.taguchi
+            c = t.confirmation
+            lines.append(
+                f"Taguchi {t.array} x outer {len(t.noise)} (occupant x road), S/N smaller-the-"
+                f"better: predicted optimum worst {fmt(c.worst)}, mean {fmt(c.expected)}, "
+                f"feasible occupants {sum(c.feasible)}/{len(c.feasible)}"
+                + (
+                    f" (violates {', '.join(sorted({v for vs in c.violated for v in vs}))})"
+                    if not all(c.feasible)
+                    else ""
+                )
+            )
+        if self.robust.design:
+            lines.append(
+                "robust design: " + ", ".join(f"{k}={v:.6g}" for k, v in self.robust.design.items())
+            )
+        if self.nominal.design:
+            lines.append(
+                "nominal design: "
+                + ", ".join(f"{k}={v:.6g}" for k, v in self.nominal.design.items())
+            )
+        return "\n".join(lines)
+
+
+def compare_robust(
+    problem: RobustProblem,
+    *,
+    seed: int = 0,
+    starts: int = 2,
+    basins: int = 3,
+    screening: int = ROBUST_SCREENING,
+    ga: bool = True,
+    taguchi: bool = True,
+    ga_pop_size: int = 40,
+    ga_generations: int = 40,
+    time_limit: float | None = None,
+    progress: Callable[[int], None] | None = None,
+    should_stop: Callable[[], bool] | None = None,
+) -> RobustComparison:
+    """Solve the nominal and robust problems and compare them.
+
+    Parameters
+    ----------
+    problem : RobustProblem
+    seed, starts, basins, screening
+        Robust NLP settings (both solves).
+    ga : bool
+        Also run the GA baseline on the robust problem.
+    taguchi : bool
+        Also run the crossed-array Taguchi experiment.
+    ga_pop_size, ga_generations : int
+    time_limit : float, s, optional
+        Budget of the whole comparison (each solve gets what is left; the
+        crossed array, a few dozen batched evaluations, is not limited).
+    progress : callable, optional
+        Called after each finished stage (1..4).
+    should_stop : callable, optional
+        Passed to the solvers and checked between stages.
+
+    Returns
+    -------
+    RobustComparison
+
+    Raises
+    ------
+    optim.Cancelled
+        If ``should_stop`` returned True.
+    """
+    t0 = time.perf_counter()
+
+    def check(*results: SolveResult | None) -> None:
+        if (should_stop is not None and should_stop()) or any(
+            r is not None and r.status == "cancelled" for r in results
+        ):
+            raise Cancelled("the robust comparison was cancelled")
+
+    def remaining() -> float | None:
+        return (
+            None
+            if time_limit is None
+            else max(float(time_limit) - (time.perf_counter() - t0), 1e-3)
+        )
+
+    rp = problem
+    nom_rp = dataclasses.replace(rp, population=rp.population.nominal(rp.base.preset))
+
+    def solve(p: RobustProblem) -> SolveResult:
+        return RobustNLP(p).solve(
+            starts=starts,
+            basins=basins,
+            screening=screening,
+            seed=seed,
+            time_limit=remaining(),
+            should_stop=should_stop,
+        )
+
+    nominal = solve(nom_rp)
+    check(nominal)
+    if progress:
+        progress(1)
+    robust = solve(rp)
+    check(robust)
+    if progress:
+        progress(2)
+    na = assess(rp, nominal.design) if nominal.design else None
+    ra = assess(rp, robust.design) if robust.design else None
+    cost = float("nan")
+    if na is not None and ra is not None:
+        nom_n = nom_rp.combine(na.nominal[None, None, :])
+        rob_n = nom_rp.combine(ra.nominal[None, None, :])
+        cost = float(rob_n[0] / nom_n[0] - 1.0)
+    g = (
+        solve_ga(
+            rp,
+            pop_size=ga_pop_size,
+            generations=ga_generations,
+            seed=seed,
+            time_limit=remaining(),
+            should_stop=should_stop,
+        )
+        if ga
+        else None
+    )
+    check(g)
+    if progress:
+        progress(3)
+    t = crossed_array(rp) if taguchi else None
+    if progress:
+        progress(4)
+    return RobustComparison(
+        problem=rp,
+        nominal=nominal,
+        robust=robust,
+        nominal_assessment=na,
+        robust_assessment=ra,
+        cost_at_nominal=cost,
+        ga=g,
+        taguchi=t,
+    )
