@@ -11,8 +11,8 @@ from fastapi import Depends, Request
 from fastapi.responses import JSONResponse
 
 from .config import Settings
-from .executor import ProcessExecutor, Worker
-from .jobs import JobManager
+from .jobs.executor import ProcessExecutor, Worker
+from .jobs.manager import JobManager
 from .limits import HeavyGate
 from .problems import problem, problem_response
 
@@ -42,10 +42,10 @@ def manager(app) -> JobManager:
             s: Settings = app.state.settings
             executor = app.state.executor
             if s.dask_scheduler:
-                from .dask_executor import DaskExecutor
+                from .jobs.dask_executor import DaskExecutor
 
                 executor = DaskExecutor(s.dask_scheduler, grace=s.cancel_grace_seconds)
-            from .pg_store import open_store
+            from .jobs.pg_store import open_store
 
             m = JobManager(
                 open_store(s.job_db),

@@ -20,7 +20,7 @@ def _sweep(args: argparse.Namespace) -> int:
     if args.scheduler:
         import sys
 
-        from .dask_executor import connect
+        from .jobs.dask_executor import connect
 
         try:
             client = connect(args.scheduler)

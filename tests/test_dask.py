@@ -206,7 +206,7 @@ SWEEP = {"designs": 24, "chunk_size": 4, "sampler": "lhs", "seed": 2}
 
 
 def test_sweep_job_on_dask_matches_the_local_job(dask_jobs, cluster, tmp_path):
-    from service.dask_executor import DaskExecutor
+    from service.jobs.dask_executor import DaskExecutor
 
     assert isinstance(dask_jobs.app.state.jobs.executor, DaskExecutor)
     with (
@@ -347,7 +347,7 @@ def test_a_task_whose_api_went_away_stops_computing(cluster):
     computation notices at its next check instead of running on for nobody."""
     from test_service_jobs import LONG_GA
 
-    from service.dask_executor import DaskExecutor
+    from service.jobs.dask_executor import DaskExecutor
 
     executor = DaskExecutor(cluster.scheduler_address)
     with distributed.Client(cluster, set_as_default=False) as observer:

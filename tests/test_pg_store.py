@@ -20,7 +20,7 @@ from fastapi.testclient import TestClient  # noqa: E402
 
 from service.app import create_app  # noqa: E402
 from service.config import Settings  # noqa: E402
-from service.pg_store import PgJobStore  # noqa: E402
+from service.jobs.pg_store import PgJobStore  # noqa: E402
 
 CUSHION = [
     {"name": "beam_length", "low": 0.004, "high": 0.0117},

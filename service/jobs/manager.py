@@ -25,8 +25,8 @@ from multiprocessing.connection import wait
 from pathlib import Path
 from typing import Any, cast
 
+from ..problems import Conflict, NotFound, TooBusy, problem
 from .executor import NOT_STARTED, Executor, Message, ProcessExecutor, Worker
-from .problems import Conflict, NotFound, TooBusy, problem
 
 __all__ = ["FINAL", "JobStore", "JobManager"]
 

@@ -86,8 +86,8 @@ def _run_task(kind: str, request: dict[str, Any], name: str) -> tuple[str, Any]:
 
     import optim
 
-    from . import operations
-    from .problems import problem_of_exception
+    from .. import operations
+    from ..problems import problem_of_exception
 
     client = distributed.get_client()
     worker = distributed.get_worker()

@@ -87,8 +87,8 @@ def _child(kind: str, request: dict[str, Any], conn: Connection, stop, nice: int
     """Worker body: run the operation, report progress and the outcome on ``conn``."""
     import optim
 
-    from . import operations
-    from .problems import problem_of_exception
+    from .. import operations
+    from ..problems import problem_of_exception
 
     signal.signal(signal.SIGINT, signal.SIG_IGN)  # the server's Ctrl-C is the server's
     _die_with_parent()

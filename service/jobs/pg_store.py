@@ -26,7 +26,7 @@ import threading
 import uuid
 from typing import Any, cast
 
-from .jobs import _CLEAR_WAIT_NOTE, _SCHEMA, JobStore
+from .manager import _CLEAR_WAIT_NOTE, _SCHEMA, JobStore
 
 __all__ = ["HEARTBEAT", "STALE", "PgJobStore", "is_postgres_url", "open_store"]
 
@@ -147,6 +147,6 @@ class PgJobStore(JobStore):
 
 
 def _now() -> str:
-    from .jobs import _now as now
+    from .manager import _now as now
 
     return now()

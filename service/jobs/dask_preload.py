@@ -25,7 +25,7 @@ def _preload() -> None:
     import optim.robust.pareto
     import optim.robust.sweep  # noqa: F401
 
-    from . import operations, problems  # noqa: F401
+    from .. import operations, problems  # noqa: F401
 
     optim.physics.compiled.warm()
 

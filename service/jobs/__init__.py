@@ -1,0 +1,1 @@
+"""Jobs: long operations persisted in a store, run by an executor, cancellable."""
