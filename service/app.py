@@ -15,7 +15,7 @@ import optim
 from . import examples, problems
 from .config import Settings
 from .deps import manager
-from .jobs.executor import ProcessExecutor
+from .jobs.local_executor import ProcessExecutor
 from .limits import BodyLimit, HeavyGate, HeavyGateMiddleware
 from .routers import ROUTERS
 

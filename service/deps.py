@@ -11,7 +11,7 @@ from fastapi import Depends, Request
 from fastapi.responses import JSONResponse
 
 from .config import Settings
-from .jobs.executor import ProcessExecutor, Worker
+from .jobs.local_executor import ProcessExecutor, Worker
 from .jobs.manager import JobManager
 from .limits import HeavyGate
 from .problems import problem, problem_response

@@ -1,9 +1,9 @@
-"""Jobs on an existing Dask cluster: the executor interface of :mod:`service.executor`
+"""Jobs on an existing Dask cluster: the executor interface of :mod:`service.jobs.executor`
 over ``dask.distributed``.
 
 With ``SEATOPT_DASK_SCHEDULER=tcp://host:port`` the job manager starts each job
 as one Dask task (:func:`_run_task`) instead of a local worker process. The job
-semantics stay those of :class:`~service.executor.ProcessExecutor`:
+semantics stay those of :class:`~service.jobs.local_executor.ProcessExecutor`:
 
 * progress: the task sets a ``distributed.Variable`` (the units done), which
   :meth:`DaskHandle.poll` reads;
@@ -20,7 +20,7 @@ semantics stay those of :class:`~service.executor.ProcessExecutor`:
   stretch without a check at the request limits is in a simulation of
   ``SEATOPT_MAX_SIMULATE_SAMPLES`` (600,000) samples: 0.3-0.65 s measured
   (its ISO 2631 metrics), inside the grace;
-* start-up: :class:`~service.dask_preload.Preload`, registered when the
+* start-up: :class:`~service.jobs.dask_preload.Preload`, registered when the
   client connects, imports the operations and loads the compiled kernels
   on every worker, so a job's first check is not behind a cold import
   (1.6 s measured);
@@ -125,7 +125,7 @@ def _run_task(kind: str, request: dict[str, Any], name: str) -> tuple[str, Any]:
 
 
 class DaskHandle:
-    """One job running as a Dask task (the :class:`~service.executor.Handle` interface).
+    """One job running as a Dask task (the :class:`~service.jobs.executor.Handle` interface).
 
     ``conn`` becomes readable when the task finishes, so the job manager's
     dispatcher wakes for it as for a local worker's pipe.
@@ -279,7 +279,7 @@ class DaskExecutor:
     @property
     def client(self):
         """The cluster's client, connected on first use; every worker (and each one
-        joining later) is readied by :class:`~service.dask_preload.Preload`."""
+        joining later) is readied by :class:`~service.jobs.dask_preload.Preload`."""
         with self._lock:
             if self._client is not None and self._client.status not in ("running", "connecting"):
                 # the client gave up on a lost scheduler and closed itself: connect anew

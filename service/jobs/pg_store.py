@@ -1,13 +1,13 @@
 """The job store on PostgreSQL (``SEATOPT_JOB_DB=postgresql://user@host:port/db``),
 shared by several API replicas.
 
-The same table and statements as the SQLite :class:`~service.jobs.JobStore`
+The same table and statements as the SQLite store (:class:`~service.jobs.store.JobStore`)
 (placeholders and ``GREATEST`` translated), every statement committed on its own
 (autocommit), so the guarantees carry over: a job is committed before its 202, a
 result once. What changes with several replicas:
 
 * claiming a queued job is the conditional ``UPDATE ... WHERE status =
-  'queued'`` of :meth:`~service.jobs.JobStore.mark_running`, so two replicas
+  'queued'`` of :meth:`~service.jobs.store.JobStore.mark_running`, so two replicas
   never run the same job;
 * each replica has an ``owner`` id and refreshes ``heartbeat_at`` of the jobs
   it runs every :data:`HEARTBEAT` seconds; at start-up a replica recovers
@@ -26,7 +26,8 @@ import threading
 import uuid
 from typing import Any, cast
 
-from .manager import _CLEAR_WAIT_NOTE, _SCHEMA, JobStore
+from .sqlite_store import SqliteJobStore
+from .store import CLEAR_WAIT_NOTE, SCHEMA, JobStore, now
 
 __all__ = ["HEARTBEAT", "STALE", "PgJobStore", "is_postgres_url", "open_store"]
 
@@ -36,7 +37,7 @@ HEARTBEAT = 2.0
 STALE = 15.0
 
 _PG_SCHEMA = (
-    _SCHEMA.replace("seq INTEGER PRIMARY KEY AUTOINCREMENT", "seq BIGSERIAL PRIMARY KEY")
+    SCHEMA.replace("seq INTEGER PRIMARY KEY AUTOINCREMENT", "seq BIGSERIAL PRIMARY KEY")
     + """
 ALTER TABLE jobs ADD COLUMN IF NOT EXISTS owner TEXT;
 ALTER TABLE jobs ADD COLUMN IF NOT EXISTS heartbeat_at TIMESTAMPTZ;
@@ -51,7 +52,7 @@ def is_postgres_url(db: str) -> bool:
 
 def open_store(db: str) -> JobStore:
     """The job store of ``SEATOPT_JOB_DB``: PostgreSQL for a URL, else an SQLite file."""
-    return PgJobStore(db) if is_postgres_url(db) else JobStore(db)
+    return PgJobStore(db) if is_postgres_url(db) else SqliteJobStore(db)
 
 
 class _Row(dict):
@@ -92,7 +93,7 @@ class PgJobStore(JobStore):
         self.owner = uuid.uuid4().hex
         self._lock = threading.Lock()
         # the base class's queries run unchanged on a psycopg connection (typed Any:
-        # JobStore declares an sqlite3 connection)
+        # the stores share the SQL)
         self._db = cast(Any, psycopg.connect(url, autocommit=True, row_factory=_row_factory))
         with self._lock:
             # one replica creates the table at a time
@@ -112,41 +113,35 @@ class PgJobStore(JobStore):
         with self._lock:
             self._db.close()
 
-    def _exec(self, sql: str, args: tuple = ()) -> Any:
+    def execute(self, sql: str, args: tuple = ()) -> Any:
         sql = sql.replace("MAX(progress_done, ?)", "GREATEST(progress_done, ?)")
         with self._lock:
             return self._db.execute(sql.replace("?", "%s"), args)
 
     def mark_running(self, job_id: str) -> bool:
-        cur = self._exec(
+        cur = self.execute(
             "UPDATE jobs SET status = 'running', attempts = attempts + 1, "
             "started_at = ?, progress_done = 0, owner = ?, heartbeat_at = now(), "
-            f"{_CLEAR_WAIT_NOTE} WHERE id = ? AND status = 'queued'",
-            (_now(), self.owner, job_id),
+            f"{CLEAR_WAIT_NOTE} WHERE id = ? AND status = 'queued'",
+            (now(), self.owner, job_id),
         )
         return cur.rowcount == 1
 
     def _heartbeat(self) -> None:
         while not self._stop.wait(HEARTBEAT):
             try:
-                self._exec(
+                self.execute(
                     "UPDATE jobs SET heartbeat_at = now() WHERE owner = ? AND status = 'running'",
                     (self.owner,),
                 )
             except Exception:  # the next beat retries; recovery tolerates STALE s
                 pass
 
-    def _orphans(self) -> list[Any]:
+    def orphans(self) -> list[Any]:
         """Running jobs whose replica stopped beating (the live jobs of other
         replicas stay as they are)."""
-        return self._exec(
+        return self.execute(
             "SELECT id, attempts, cancel_requested FROM jobs WHERE status = 'running' AND "
             "(heartbeat_at IS NULL OR heartbeat_at < now() - make_interval(secs => ?))",
             (STALE,),
         ).fetchall()
-
-
-def _now() -> str:
-    from .manager import _now as now
-
-    return now()

@@ -15,7 +15,7 @@ import optim
 
 from .. import operations as ops
 from ..deps import SettingsDep, manager
-from ..jobs.manager import FINAL
+from ..jobs.store import FINAL
 from ..problems import NotFound, documented
 from ..robust_schemas import ParetoJobIn, ParetoResponse, RobustJobIn, RobustResponse
 from ..schemas import (

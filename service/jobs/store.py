@@ -1,0 +1,230 @@
+"""The job store's interface: the ``jobs`` table, its statuses, and the SQL shared
+by the SQLite (:mod:`service.jobs.sqlite_store`) and PostgreSQL
+(:mod:`service.jobs.pg_store`) stores.
+"""
+
+from __future__ import annotations
+
+import json
+import uuid
+from datetime import UTC, datetime
+from typing import Any
+
+__all__ = ["CLEAR_WAIT_NOTE", "FINAL", "SCHEMA", "JobStore", "now"]
+
+#: The statuses of a finished job.
+FINAL = ("succeeded", "failed", "cancelled", "interrupted")
+
+#: The ``jobs`` table (SQLite's dialect; the PostgreSQL store translates it).
+SCHEMA = """
+CREATE TABLE IF NOT EXISTS jobs (
+    seq INTEGER PRIMARY KEY AUTOINCREMENT,
+    id TEXT NOT NULL UNIQUE,
+    kind TEXT NOT NULL,
+    status TEXT NOT NULL,
+    request TEXT NOT NULL,
+    result TEXT,
+    error TEXT,
+    progress_done INTEGER NOT NULL DEFAULT 0,
+    progress_total INTEGER NOT NULL,
+    progress_unit TEXT NOT NULL,
+    attempts INTEGER NOT NULL DEFAULT 0,
+    message TEXT NOT NULL DEFAULT '',
+    cancel_requested INTEGER NOT NULL DEFAULT 0,
+    created_at TEXT NOT NULL,
+    started_at TEXT,
+    finished_at TEXT
+);
+CREATE INDEX IF NOT EXISTS jobs_status_seq ON jobs (status, seq);
+"""
+
+
+def now() -> str:
+    """The current UTC time as the stores write it (ISO 8601, milliseconds, ``Z``)."""
+    return datetime.now(UTC).isoformat(timespec="milliseconds").replace("+00:00", "Z")
+
+
+#: A note on why a queued job waits ("queued: ...") is true only while it is
+#: queued: starting the job clears it (other messages, e.g. why it was re-queued,
+#: stay).
+#: (substr, not LIKE: the same SQL in SQLite and in PostgreSQL's %s paramstyle)
+CLEAR_WAIT_NOTE = "message = CASE WHEN substr(message, 1, 7) = 'queued:' THEN '' ELSE message END"
+
+
+class JobStore:
+    """The job store's interface and the SQL the SQLite and PostgreSQL stores
+    share: a subclass connects (``__init__``), implements :meth:`execute` and
+    :meth:`close`, and may narrow :meth:`orphans`."""
+
+    #: Where the jobs are (a file path or a database URL).
+    path: str
+
+    def execute(self, sql: str, args: tuple = ()) -> Any:
+        """Run one statement (``?`` placeholders), committed on its own; the cursor."""
+        raise NotImplementedError
+
+    def close(self) -> None:
+        """Close the connection."""
+        raise NotImplementedError
+
+    def add(self, kind: str, request: dict[str, Any], total: int, unit: str) -> str:
+        job_id = uuid.uuid4().hex
+        self.execute(
+            "INSERT INTO jobs (id, kind, status, request, progress_total, "
+            "progress_unit, created_at) VALUES (?, ?, 'queued', ?, ?, ?, ?)",
+            (job_id, kind, json.dumps(request, allow_nan=False), total, unit, now()),
+        )
+        return job_id
+
+    def get(self, job_id: str) -> Any:
+        return self.execute("SELECT * FROM jobs WHERE id = ?", (job_id,)).fetchone()
+
+    def count(self, status: str) -> int:
+        return self.execute("SELECT COUNT(*) FROM jobs WHERE status = ?", (status,)).fetchone()[0]
+
+    def page(self, status: str | None, limit: int, before: int | None) -> list[Any]:
+        """Newest first, ``seq < before``."""
+        where: list[str] = []
+        args: list[str | int] = []
+        if status:
+            where.append("status = ?")
+            args.append(status)
+        if before is not None:
+            where.append("seq < ?")
+            args.append(before)
+        sql = (
+            "SELECT seq, id, kind, status, progress_done, progress_total, progress_unit, "
+            "attempts, message, created_at, started_at, finished_at FROM jobs"
+            + (" WHERE " + " AND ".join(where) if where else "")
+            + " ORDER BY seq DESC LIMIT ?"
+        )
+        return self.execute(sql, (*args, limit)).fetchall()
+
+    def next_queued(self, exclude: set[str]) -> Any:
+        rows = self.execute(
+            "SELECT id, kind, request, attempts FROM jobs WHERE status = "
+            "'queued' ORDER BY seq LIMIT ?",
+            (len(exclude) + 1,),
+        ).fetchall()
+        return next((r for r in rows if r["id"] not in exclude), None)
+
+    def mark_running(self, job_id: str) -> bool:
+        """queued -> running; False if it is no longer queued (cancelled meanwhile)."""
+        cur = self.execute(
+            "UPDATE jobs SET status = 'running', attempts = attempts + 1, "
+            f"started_at = ?, progress_done = 0, {CLEAR_WAIT_NOTE} WHERE id = ? AND status = "
+            "'queued'",
+            (now(), job_id),
+        )
+        return cur.rowcount == 1
+
+    def cancel_queued(self, job_id: str) -> bool:
+        """queued -> cancelled; False if it is not queued (any more)."""
+        cur = self.execute(
+            "UPDATE jobs SET status = 'cancelled', finished_at = ?, message = "
+            "'cancelled before it started' WHERE id = ? AND status = 'queued'",
+            (now(), job_id),
+        )
+        return cur.rowcount == 1
+
+    def progress(self, job_id: str, done: int) -> None:
+        self.execute(
+            "UPDATE jobs SET progress_done = MAX(progress_done, ?) WHERE id = ? AND "
+            "status = 'running'",
+            (done, job_id),
+        )
+
+    def finish(
+        self,
+        job_id: str,
+        status: str,
+        *,
+        result: dict | None = None,
+        error: dict | None = None,
+        message: str = "",
+    ) -> None:
+        done_sql = ", progress_done = progress_total" if status == "succeeded" else ""
+        # An empty message keeps the one before (e.g. why it was re-queued).
+        self.execute(
+            f"UPDATE jobs SET status = ?, result = ?, error = ?, message = CASE WHEN "
+            f"? = '' THEN message ELSE ? END, finished_at = ?{done_sql} WHERE id = ? "
+            f"AND status IN ('queued', 'running')",
+            (
+                status,
+                None if result is None else json.dumps(result, allow_nan=False),
+                None if error is None else json.dumps(error),
+                message,
+                message,
+                now(),
+                job_id,
+            ),
+        )
+
+    def requeue(self, job_id: str, message: str, *, refund: bool = False) -> bool:
+        """running -> queued (``refund``: the attempt did not start, so it does not
+        count); False if it is no longer running."""
+        cur = self.execute(
+            "UPDATE jobs SET status = 'queued', progress_done = 0, started_at = NULL, "
+            f"message = ?{', attempts = attempts - 1' if refund else ''} WHERE id = ? "
+            "AND status = 'running'",
+            (message, job_id),
+        )
+        return cur.rowcount == 1
+
+    def request_cancel(self, job_id: str) -> None:
+        self.execute("UPDATE jobs SET cancel_requested = 1 WHERE id = ?", (job_id,))
+
+    def cancel_requested(self) -> list[str]:
+        return [
+            r[0]
+            for r in self.execute(
+                "SELECT id FROM jobs WHERE status = 'running' AND cancel_requested = 1"
+            )
+        ]
+
+    #: Seconds between recoveries while running (None: only at start-up, as one
+    #: server owns an SQLite file and all its running jobs).
+    recover_every: float | None = None
+
+    def orphans(self) -> list[Any]:
+        """Running jobs no live server runs (here: all, as one server owns the file)."""
+        return self.execute(
+            "SELECT id, attempts, cancel_requested FROM jobs WHERE status = 'running'"
+        ).fetchall()
+
+    def recover(self, max_attempts: int) -> tuple[int, int]:
+        """Jobs left ``running`` by a stopped server: re-queue or interrupt them."""
+        rows = self.orphans()
+        requeued = interrupted = 0
+        for r in rows:
+            if r["cancel_requested"]:
+                self.finish(
+                    r["id"],
+                    "cancelled",
+                    message="cancelled; the server stopped before the worker did",
+                )
+            elif r["attempts"] < max_attempts:
+                # only the attempt that was seen stale: another replica may have
+                # re-queued and claimed it meanwhile (claiming counts an attempt)
+                cur = self.execute(
+                    "UPDATE jobs SET status = 'queued', progress_done = 0, "
+                    "started_at = NULL, message = ? WHERE id = ? AND status = 'running' "
+                    "AND attempts = ?",
+                    (
+                        f"re-queued: the server stopped during attempt {r['attempts']} "
+                        f"(of at most {max_attempts})",
+                        r["id"],
+                        r["attempts"],
+                    ),
+                )
+                requeued += cur.rowcount == 1
+            else:
+                self.finish(
+                    r["id"],
+                    "interrupted",
+                    message=f"interrupted: the server stopped during attempt "
+                    f"{r['attempts']}, the last of SEATOPT_MAX_JOB_ATTEMPTS = "
+                    f"{max_attempts}; submit it again",
+                )
+                interrupted += 1
+        return requeued, interrupted
