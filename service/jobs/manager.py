@@ -14,7 +14,6 @@ Guarantees (tested with a real server killed by SIGKILL):
 
 from __future__ import annotations
 
-import json
 import logging
 import threading
 import time
@@ -111,9 +110,9 @@ class JobManager:
         row = self.store.get(job_id)
         if row is None:
             raise NotFound(f"no job {job_id}")
-        if row["status"] in FINAL:
-            raise Conflict(f"job {job_id} already finished ({row['status']})")
-        if row["status"] == "queued" and self.store.cancel_queued(job_id):
+        if row.status in FINAL:
+            raise Conflict(f"job {job_id} already finished ({row.status})")
+        if row.status == "queued" and self.store.cancel_queued(job_id):
             return
         self.store.request_cancel(job_id)
         self._wake()
@@ -167,24 +166,24 @@ class JobManager:
             row = self.store.next_queued(set(self._running))
             if row is None:
                 return
-            if not self.store.mark_running(row["id"]):
+            if not self.store.mark_running(row.id):
                 continue
             try:
-                w = self.executor.start(row["kind"], json.loads(row["request"]))
+                w = self.executor.start(row.kind, row.request)
             except (OSError, TimeoutError) as exc:
                 # the cluster is unreachable (a Dask scheduler down): the job waits
-                _log.warning("job %s could not start, kept queued: %r", row["id"], exc)
+                _log.warning("job %s could not start, kept queued: %r", row.id, exc)
                 self.store.requeue(
-                    row["id"],
+                    row.id,
                     f"queued: the executor is unreachable ({type(exc).__name__}: {exc}); retrying",
                     refund=True,
                 )
                 self._hold_until = time.monotonic() + 2.0
                 return
             except Exception as exc:
-                _log.exception("job %s could not start", row["id"])
+                _log.exception("job %s could not start", row.id)
                 self.store.finish(
-                    row["id"],
+                    row.id,
                     "failed",
                     error=problem(
                         500, "internal", f"the worker could not start: {type(exc).__name__}"
@@ -192,7 +191,7 @@ class JobManager:
                 )
                 continue
             # the loop waits on a Worker's process sentinel and pipe, beyond Handle
-            self._running[row["id"]] = cast(Worker, w)
+            self._running[row.id] = cast(Worker, w)
 
     def _cancels(self) -> None:
         for job_id in self.store.cancel_requested():
@@ -232,7 +231,7 @@ class JobManager:
         elif m.kind == "lost" and w.cancelled_at is None:
             # the cluster lost the task (not the computation's fault): run it again
             row = self.store.get(job_id)
-            attempts = row["attempts"] if row is not None else self.max_attempts
+            attempts = row.attempts if row is not None else self.max_attempts
             _log.warning("job %s: %s (attempt %d)", job_id, m.data, attempts)
             if attempts < self.max_attempts:
                 self.store.requeue(

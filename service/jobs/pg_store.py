@@ -17,6 +17,9 @@ result once. What changes with several replicas:
 * a cancel accepted by any replica sets ``cancel_requested``, which the
   dispatcher of the replica running the job reads.
 
+The two columns added here (``owner``, ``heartbeat_at``) are the replicas'
+bookkeeping, not part of a :class:`~service.jobs.store.JobRecord`.
+
 ``psycopg`` is an optional dependency (``seatopt[dask]``), imported here only.
 """
 
@@ -24,10 +27,10 @@ from __future__ import annotations
 
 import threading
 import uuid
-from typing import Any, cast
+from typing import Any
 
 from .sqlite_store import SqliteJobStore
-from .store import CLEAR_WAIT_NOTE, SCHEMA, JobStore, now
+from .store import CLEAR_WAIT_NOTE, SCHEMA, JobRecord, JobStore, now
 
 __all__ = ["HEARTBEAT", "STALE", "PgJobStore", "is_postgres_url", "open_store"]
 
@@ -55,24 +58,6 @@ def open_store(db: str) -> JobStore:
     return PgJobStore(db) if is_postgres_url(db) else SqliteJobStore(db)
 
 
-class _Row(dict):
-    """A row by column name (like ``sqlite3.Row``) or by position."""
-
-    def __getitem__(self, key):
-        if isinstance(key, int):
-            return list(self.values())[key]
-        return super().__getitem__(key)
-
-
-def _row_factory(cursor):
-    names = [c.name for c in cursor.description] if cursor.description else []
-
-    def make(values):
-        return _Row(zip(names, values, strict=True))
-
-    return make
-
-
 class PgJobStore(JobStore):
     """Jobs in a PostgreSQL table (autocommit), for replicas sharing one database."""
 
@@ -92,9 +77,8 @@ class PgJobStore(JobStore):
         self.path = url
         self.owner = uuid.uuid4().hex
         self._lock = threading.Lock()
-        # the base class's queries run unchanged on a psycopg connection (typed Any:
-        # the stores share the SQL)
-        self._db = cast(Any, psycopg.connect(url, autocommit=True, row_factory=_row_factory))
+        # rows are tuples, read into records by the base class
+        self._db = psycopg.connect(url, autocommit=True)
         with self._lock:
             # one replica creates the table at a time
             self._db.execute("SELECT pg_advisory_lock(715013)")
@@ -137,11 +121,14 @@ class PgJobStore(JobStore):
             except Exception:  # the next beat retries; recovery tolerates STALE s
                 pass
 
-    def orphans(self) -> list[Any]:
+    def orphans(self) -> list[JobRecord]:
         """Running jobs whose replica stopped beating (the live jobs of other
         replicas stay as they are)."""
-        return self.execute(
-            "SELECT id, attempts, cancel_requested FROM jobs WHERE status = 'running' AND "
-            "(heartbeat_at IS NULL OR heartbeat_at < now() - make_interval(secs => ?))",
-            (STALE,),
-        ).fetchall()
+        return [
+            JobRecord.from_row(r)
+            for r in self.execute(
+                f"SELECT {JobRecord.columns()} FROM jobs WHERE status = 'running' AND "
+                "(heartbeat_at IS NULL OR heartbeat_at < now() - make_interval(secs => ?))",
+                (STALE,),
+            ).fetchall()
+        ]

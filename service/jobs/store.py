@@ -7,10 +7,12 @@ from __future__ import annotations
 
 import json
 import uuid
+from collections.abc import Sequence
+from dataclasses import dataclass, fields
 from datetime import UTC, datetime
 from typing import Any
 
-__all__ = ["CLEAR_WAIT_NOTE", "FINAL", "SCHEMA", "JobStore", "now"]
+__all__ = ["CLEAR_WAIT_NOTE", "FINAL", "SCHEMA", "JobHeader", "JobRecord", "JobStore", "now"]
 
 #: The statuses of a finished job.
 FINAL = ("succeeded", "failed", "cancelled", "interrupted")
@@ -51,6 +53,64 @@ def now() -> str:
 CLEAR_WAIT_NOTE = "message = CASE WHEN substr(message, 1, 7) = 'queued:' THEN '' ELSE message END"
 
 
+@dataclass(frozen=True, slots=True)
+class JobHeader:
+    """A stored job without its request, result and error: what a listing shows.
+
+    Timestamps are ISO 8601 UTC text with milliseconds (``...Z``), as stored.
+    """
+
+    #: Insertion order (the listing's cursor).
+    seq: int
+    id: str
+    kind: str
+    #: ``queued``, ``running`` or one of :data:`FINAL`.
+    status: str
+    progress_done: int
+    progress_total: int
+    progress_unit: str
+    #: Runs started (a re-queued job's next run counts again).
+    attempts: int
+    #: Why it is queued, was re-queued, cancelled or interrupted ('' if nothing).
+    message: str
+    created_at: str
+    started_at: str | None
+    finished_at: str | None
+
+    @classmethod
+    def columns(cls) -> str:
+        """The ``SELECT`` list of the record's columns, in field order."""
+        return ", ".join(f.name for f in fields(cls))
+
+    @classmethod
+    def from_row(cls, row: Sequence[Any]) -> JobHeader:
+        """The record of a row selected with :meth:`columns`."""
+        return cls(*row)
+
+
+@dataclass(frozen=True, slots=True)
+class JobRecord(JobHeader):
+    """A stored job, every column of the ``jobs`` table (its JSON text decoded)."""
+
+    #: The request as submitted (the operation's body, defaults filled in).
+    request: dict[str, Any]
+    #: The operation's response body, once ``succeeded``.
+    result: dict[str, Any] | None
+    #: Problem details, once ``failed``.
+    error: dict[str, Any] | None
+    #: A cancel was asked for while it ran.
+    cancel_requested: bool
+
+    @classmethod
+    def from_row(cls, row: Sequence[Any]) -> JobRecord:
+        values = dict(zip((f.name for f in fields(cls)), row, strict=True))
+        for name in ("request", "result", "error"):
+            if values[name] is not None:
+                values[name] = json.loads(values[name])
+        values["cancel_requested"] = bool(values["cancel_requested"])
+        return cls(**values)
+
+
 class JobStore:
     """The job store's interface and the SQL the SQLite and PostgreSQL stores
     share: a subclass connects (``__init__``), implements :meth:`execute` and
@@ -76,13 +136,16 @@ class JobStore:
         )
         return job_id
 
-    def get(self, job_id: str) -> Any:
-        return self.execute("SELECT * FROM jobs WHERE id = ?", (job_id,)).fetchone()
+    def get(self, job_id: str) -> JobRecord | None:
+        row = self.execute(
+            f"SELECT {JobRecord.columns()} FROM jobs WHERE id = ?", (job_id,)
+        ).fetchone()
+        return None if row is None else JobRecord.from_row(row)
 
     def count(self, status: str) -> int:
         return self.execute("SELECT COUNT(*) FROM jobs WHERE status = ?", (status,)).fetchone()[0]
 
-    def page(self, status: str | None, limit: int, before: int | None) -> list[Any]:
+    def page(self, status: str | None, limit: int, before: int | None) -> list[JobHeader]:
         """Newest first, ``seq < before``."""
         where: list[str] = []
         args: list[str | int] = []
@@ -93,20 +156,19 @@ class JobStore:
             where.append("seq < ?")
             args.append(before)
         sql = (
-            "SELECT seq, id, kind, status, progress_done, progress_total, progress_unit, "
-            "attempts, message, created_at, started_at, finished_at FROM jobs"
+            f"SELECT {JobHeader.columns()} FROM jobs"
             + (" WHERE " + " AND ".join(where) if where else "")
             + " ORDER BY seq DESC LIMIT ?"
         )
-        return self.execute(sql, (*args, limit)).fetchall()
+        return [JobHeader.from_row(r) for r in self.execute(sql, (*args, limit)).fetchall()]
 
-    def next_queued(self, exclude: set[str]) -> Any:
+    def next_queued(self, exclude: set[str]) -> JobRecord | None:
+        """The oldest queued job whose id is not in ``exclude``."""
         rows = self.execute(
-            "SELECT id, kind, request, attempts FROM jobs WHERE status = "
-            "'queued' ORDER BY seq LIMIT ?",
+            f"SELECT {JobRecord.columns()} FROM jobs WHERE status = 'queued' ORDER BY seq LIMIT ?",
             (len(exclude) + 1,),
         ).fetchall()
-        return next((r for r in rows if r["id"] not in exclude), None)
+        return next((j for j in map(JobRecord.from_row, rows) if j.id not in exclude), None)
 
     def mark_running(self, job_id: str) -> bool:
         """queued -> running; False if it is no longer queued (cancelled meanwhile)."""
@@ -186,24 +248,27 @@ class JobStore:
     #: server owns an SQLite file and all its running jobs).
     recover_every: float | None = None
 
-    def orphans(self) -> list[Any]:
-        """Running jobs no live server runs (here: all, as one server owns the file)."""
-        return self.execute(
-            "SELECT id, attempts, cancel_requested FROM jobs WHERE status = 'running'"
-        ).fetchall()
+    def orphans(self) -> list[JobRecord]:
+        """Running jobs no live server runs (here: all, as one server owns the store)."""
+        return [
+            JobRecord.from_row(r)
+            for r in self.execute(
+                f"SELECT {JobRecord.columns()} FROM jobs WHERE status = 'running'"
+            ).fetchall()
+        ]
 
     def recover(self, max_attempts: int) -> tuple[int, int]:
         """Jobs left ``running`` by a stopped server: re-queue or interrupt them."""
         rows = self.orphans()
         requeued = interrupted = 0
         for r in rows:
-            if r["cancel_requested"]:
+            if r.cancel_requested:
                 self.finish(
-                    r["id"],
+                    r.id,
                     "cancelled",
                     message="cancelled; the server stopped before the worker did",
                 )
-            elif r["attempts"] < max_attempts:
+            elif r.attempts < max_attempts:
                 # only the attempt that was seen stale: another replica may have
                 # re-queued and claimed it meanwhile (claiming counts an attempt)
                 cur = self.execute(
@@ -211,19 +276,19 @@ class JobStore:
                     "started_at = NULL, message = ? WHERE id = ? AND status = 'running' "
                     "AND attempts = ?",
                     (
-                        f"re-queued: the server stopped during attempt {r['attempts']} "
+                        f"re-queued: the server stopped during attempt {r.attempts} "
                         f"(of at most {max_attempts})",
-                        r["id"],
-                        r["attempts"],
+                        r.id,
+                        r.attempts,
                     ),
                 )
                 requeued += cur.rowcount == 1
             else:
                 self.finish(
-                    r["id"],
+                    r.id,
                     "interrupted",
                     message=f"interrupted: the server stopped during attempt "
-                    f"{r['attempts']}, the last of SEATOPT_MAX_JOB_ATTEMPTS = "
+                    f"{r.attempts}, the last of SEATOPT_MAX_JOB_ATTEMPTS = "
                     f"{max_attempts}; submit it again",
                 )
                 interrupted += 1

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import json
 from typing import Annotated, Any
 
 from fastapi import APIRouter, Query, Request
@@ -74,9 +73,8 @@ def study_figure(
     row = manager(request.app).store.get(job_id)
     if row is None:
         raise NotFound(f"no job {job_id}")
-    if row["kind"] != "study" or row["status"] != "succeeded":
+    if row.kind != "study" or row.status != "succeeded" or row.result is None:
         raise Conflict(
-            f"job {job_id} is a {row['status']} {row['kind']} job; a figure needs "
-            "a succeeded study job"
+            f"job {job_id} is a {row.status} {row.kind} job; a figure needs a succeeded study job"
         )
-    return _image(ops.study_figure(json.loads(row["result"]), format), format)
+    return _image(ops.study_figure(row.result, format), format)

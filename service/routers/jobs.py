@@ -1,10 +1,8 @@
-"""Jobs: long operations persisted in SQLite, run in worker processes, cancellable."""
+"""Jobs: long operations persisted in the job store, run by its executor, cancellable."""
 
 from __future__ import annotations
 
 import asyncio
-import json
-import sqlite3
 from typing import Annotated, Any, cast
 
 from fastapi import APIRouter, Body, Query, Request
@@ -15,7 +13,7 @@ import optim
 
 from .. import operations as ops
 from ..deps import SettingsDep, manager
-from ..jobs.store import FINAL
+from ..jobs.store import FINAL, JobHeader, JobRecord
 from ..problems import NotFound, documented
 from ..robust_schemas import ParetoJobIn, ParetoResponse, RobustJobIn, RobustResponse
 from ..schemas import (
@@ -67,30 +65,26 @@ JobCreate = Annotated[
 ]
 
 
-def _summary(row: sqlite3.Row) -> dict[str, Any]:
+def _summary(job: JobHeader) -> dict[str, Any]:
     return {
-        "id": row["id"],
-        "kind": row["kind"],
-        "status": row["status"],
+        "id": job.id,
+        "kind": job.kind,
+        "status": job.status,
         "progress": {
-            "done": row["progress_done"],
-            "total": row["progress_total"],
-            "unit": row["progress_unit"],
+            "done": job.progress_done,
+            "total": job.progress_total,
+            "unit": job.progress_unit,
         },
-        "attempts": row["attempts"],
-        "message": row["message"],
-        "created_at": row["created_at"],
-        "started_at": row["started_at"],
-        "finished_at": row["finished_at"],
+        "attempts": job.attempts,
+        "message": job.message,
+        "created_at": job.created_at,
+        "started_at": job.started_at,
+        "finished_at": job.finished_at,
     }
 
 
-def _job(row: sqlite3.Row) -> dict[str, Any]:
-    return _summary(row) | {
-        "request": json.loads(row["request"]),
-        "result": None if row["result"] is None else json.loads(row["result"]),
-        "error": None if row["error"] is None else json.loads(row["error"]),
-    }
+def _job(job: JobRecord) -> dict[str, Any]:
+    return _summary(job) | {"request": job.request, "result": job.result, "error": job.error}
 
 
 #: ``responses=`` of create_job and cancel_job (typed like :func:`documented`'s).
@@ -102,7 +96,7 @@ _CANCEL_PENDING: dict[int | str, dict[str, Any]] = {
 }
 
 
-def _get(request: Request, job_id: str) -> sqlite3.Row:
+def _get(request: Request, job_id: str) -> JobRecord:
     row = manager(request.app).store.get(job_id)
     if row is None:
         raise NotFound(f"no job {job_id}")
@@ -132,7 +126,7 @@ def create_job(
         ) from None
     m = manager(request.app)
     job_id = m.submit(body.kind, body.request.model_dump(mode="json"), total, unit)
-    row = cast(sqlite3.Row, m.store.get(job_id))  # just stored
+    row = cast(JobRecord, m.store.get(job_id))  # just stored
     return JSONResponse(_job(row), status_code=202, headers={"Location": f"/v1/jobs/{job_id}"})
 
 
@@ -155,7 +149,7 @@ def list_jobs(
     return JSONResponse(
         {
             "items": [_summary(r) for r in rows],
-            "next_cursor": str(rows[-1]["seq"]) if more else None,
+            "next_cursor": str(rows[-1].seq) if more else None,
         }
     )
 
@@ -188,9 +182,9 @@ async def cancel_job(job_id: str, request: Request, cfg: SettingsDep) -> JSONRes
     waited = 0.0
     while True:
         # it exists: m.cancel raised NotFound otherwise
-        row = cast(sqlite3.Row, await asyncio.to_thread(m.store.get, job_id))
-        if row["status"] in FINAL or waited > deadline:
+        row = cast(JobRecord, await asyncio.to_thread(m.store.get, job_id))
+        if row.status in FINAL or waited > deadline:
             break
         await asyncio.sleep(0.05)
         waited += 0.05
-    return JSONResponse(_job(row), status_code=200 if row["status"] in FINAL else 202)
+    return JSONResponse(_job(row), status_code=200 if row.status in FINAL else 202)
