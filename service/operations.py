@@ -1156,10 +1156,15 @@ def plan(kind: str, req: Any) -> tuple[int, str]:
 def run(
     kind: str,
     request: dict[str, Any],
+    *,
+    plan: Any = None,
     progress: Progress | None = None,
     should_stop: StopCheck | None = None,
 ) -> dict[str, Any]:
     """Run a job's operation on its JSON request; the JSON result.
+
+    ``plan`` is what the job's check built, handed through by the job manager
+    (None for a job started from the store alone); ignored for now.
 
     Raises
     ------

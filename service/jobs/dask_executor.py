@@ -78,7 +78,7 @@ def connect(address: str, timeout: float = 10.0):
     return distributed.Client(address, timeout=f"{timeout}s", set_as_default=False)
 
 
-def _run_task(kind: str, request: dict[str, Any], name: str) -> tuple[str, Any]:
+def _run_task(kind: str, request: dict[str, Any], name: str, plan: Any = None) -> tuple[str, Any]:
     """Body of a job on a Dask worker: run the operation, report progress through
     the ``Variable`` ``name + '-progress'``, stop when the ``Event`` ``name + '-stop'``
     is set."""
@@ -117,7 +117,8 @@ def _run_task(kind: str, request: dict[str, Any], name: str) -> tuple[str, Any]:
         done.set(int(n))
 
     try:
-        return "result", operations.run(kind, request, progress=progress, should_stop=should_stop)
+        out = operations.run(kind, request, plan=plan, progress=progress, should_stop=should_stop)
+        return "result", out
     except optim.Cancelled as exc:
         return "cancelled", str(exc)
     except Exception as exc:  # reported as problem details, the job's error
@@ -296,12 +297,13 @@ class DaskExecutor:
                 self._client = client
             return self._client
 
-    def start(self, kind: str, request: dict[str, Any]) -> DaskHandle:
+    def start(self, kind: str, request: dict[str, Any], plan: Any = None) -> DaskHandle:
+        """Start ``kind`` as a task (``plan`` is one of its arguments)."""
         client = self.client
         name = f"seatopt-job-{uuid.uuid4().hex}"
         # set before the task starts, so reading it never waits for a first value
         _distributed().Variable(name + "-progress", client=client).set(0)
-        fut = client.submit(_run_task, kind, request, name, key=name, pure=False)
+        fut = client.submit(_run_task, kind, request, name, plan, key=name, pure=False)
         return DaskHandle(client, fut, name, self.grace)
 
     def close(self) -> None:

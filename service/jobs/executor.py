@@ -50,8 +50,9 @@ class Handle(Protocol):
 class Executor(Protocol):
     """Starts operations."""
 
-    def start(self, kind: str, request: dict[str, Any]) -> Handle:
-        """Start ``kind`` on its JSON ``request``."""
+    def start(self, kind: str, request: dict[str, Any], plan: Any = None) -> Handle:
+        """Start ``kind`` on its JSON ``request``; ``plan`` (None: none) is passed on
+        to ``operations.run(kind, request, plan=plan, ...)``."""
 
     def close(self) -> None:
         """Release what the executor holds (called when the job manager stops)."""

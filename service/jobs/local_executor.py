@@ -41,7 +41,9 @@ def _die_with_parent() -> None:
         os._exit(1)
 
 
-def _child(kind: str, request: dict[str, Any], conn: Connection, stop, nice: int) -> None:
+def _child(
+    kind: str, request: dict[str, Any], plan: Any, conn: Connection, stop, nice: int
+) -> None:
     """Worker body: run the operation, report progress and the outcome on ``conn``."""
     import optim
 
@@ -57,7 +59,7 @@ def _child(kind: str, request: dict[str, Any], conn: Connection, stop, nice: int
         conn.send(("progress", int(done)))
 
     try:
-        out = operations.run(kind, request, progress=progress, should_stop=stop.is_set)
+        out = operations.run(kind, request, plan=plan, progress=progress, should_stop=stop.is_set)
         conn.send(("result", out))
     except optim.Cancelled as exc:
         conn.send(("cancelled", str(exc)))
@@ -198,13 +200,14 @@ class ProcessExecutor:
     def close(self) -> None:
         """Nothing to release: the forkserver exits with the server."""
 
-    def start(self, kind: str, request: dict[str, Any]) -> Worker:
+    def start(self, kind: str, request: dict[str, Any], plan: Any = None) -> Worker:
+        """Start ``kind`` in a new worker process (``plan`` is pickled to it)."""
         ctx = self.context()
         parent, child = ctx.Pipe(duplex=False)
         stop = ctx.Event()
         proc = ctx.Process(
             target=_child,
-            args=(kind, request, child, stop, self.nice),
+            args=(kind, request, plan, child, stop, self.nice),
             daemon=True,
             name=f"seatopt-{kind}",
         )

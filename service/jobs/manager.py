@@ -36,6 +36,12 @@ class JobManager:
     One dispatcher thread starts queued jobs (oldest first), relays progress and
     outcomes into the store, and enforces cancels; it only waits on pipes and
     process sentinels, never computes.
+
+    A job's ``plan`` (what checking its request built, e.g. a DOE design, which
+    the operation reuses) stays in this process's memory until the job starts
+    here, and is handed to the executor with it; a job started from the store
+    alone (after a restart, a re-queue, or submitted to another replica) runs
+    with ``plan=None``.
     """
 
     def __init__(
@@ -62,6 +68,10 @@ class JobManager:
         self._thread: threading.Thread | None = None
         self._started = threading.Lock()
         self._hold_until = 0.0  # the executor could not start a job: retry after this
+        # plans of jobs submitted here and not yet started; the lock makes a job's
+        # plan visible before the dispatcher can start it
+        self._plans: dict[str, Any] = {}
+        self._plans_lock = threading.Lock()
 
     # -- life cycle ---------------------------------------------------------------
 
@@ -84,6 +94,8 @@ class JobManager:
         for w in list(self._running.values()):
             w.kill()
         self._running.clear()
+        with self._plans_lock:
+            self._plans.clear()
         self.executor.close()
 
     @property
@@ -93,14 +105,24 @@ class JobManager:
 
     # -- API ----------------------------------------------------------------------
 
-    def submit(self, kind: str, request: dict[str, Any], total: int, unit: str) -> str:
-        """Store a job (committed before returning) and wake the dispatcher."""
+    def submit(
+        self, kind: str, request: dict[str, Any], total: int, unit: str, plan: Any = None
+    ) -> str:
+        """Store a job (committed before returning) and wake the dispatcher.
+
+        ``plan`` is passed through to :meth:`Executor.start
+        <service.jobs.executor.Executor.start>` when the job starts in this
+        process (kept in memory, not stored).
+        """
         if self.store.count("queued") >= self.max_queued:
             raise TooBusy(
                 f"{self.max_queued} jobs are already queued (SEATOPT_MAX_QUEUED_JOBS); retry later",
                 self.retry_after,
             )
-        job_id = self.store.add(kind, request, total, unit)
+        with self._plans_lock:
+            job_id = self.store.add(kind, request, total, unit)
+            if plan is not None:
+                self._plans[job_id] = plan
         self.start()
         self._wake()
         return job_id
@@ -113,9 +135,24 @@ class JobManager:
         if row.status in FINAL:
             raise Conflict(f"job {job_id} already finished ({row.status})")
         if row.status == "queued" and self.store.cancel_queued(job_id):
+            self._drop_plan(job_id)
             return
         self.store.request_cancel(job_id)
         self._wake()
+
+    def _drop_plan(self, job_id: str) -> Any:
+        with self._plans_lock:
+            return self._plans.pop(job_id, None)
+
+    def _prune_plans(self) -> None:
+        """Forget the plans of jobs no longer queued that did not start here (another
+        replica claimed or cancelled them)."""
+        with self._plans_lock:
+            ids = list(self._plans)
+        for job_id in ids:
+            row = self.store.get(job_id)
+            if row is None or row.status != "queued":
+                self._drop_plan(job_id)
 
     # -- dispatcher ---------------------------------------------------------------
 
@@ -134,6 +171,7 @@ class JobManager:
                     # jobs of a replica that died while this one runs
                     last_recover = time.monotonic()
                     requeued, interrupted = self.store.recover(self.max_attempts)
+                    self._prune_plans()
                     if requeued or interrupted:
                         _log.warning(
                             "recovered jobs of a stopped replica: %d re-queued, %d interrupted",
@@ -167,9 +205,11 @@ class JobManager:
             if row is None:
                 return
             if not self.store.mark_running(row.id):
+                self._drop_plan(row.id)  # cancelled or claimed meanwhile
                 continue
+            plan = self._drop_plan(row.id)  # a re-run (re-queue) has none
             try:
-                w = self.executor.start(row.kind, row.request)
+                w = self.executor.start(row.kind, row.request, plan=plan)
             except (OSError, TimeoutError) as exc:
                 # the cluster is unreachable (a Dask scheduler down): the job waits
                 _log.warning("job %s could not start, kept queued: %r", row.id, exc)
