@@ -20,14 +20,11 @@ import pytest
 distributed = pytest.importorskip("distributed", reason="needs the [dask] extra")
 pq = pytest.importorskip("pyarrow.parquet", reason="needs the [dask] extra")
 
-from fastapi.testclient import TestClient  # noqa: E402
 
 from optim import get_preset  # noqa: E402
 from optim.robust.population import default_population  # noqa: E402
 from optim.robust.problem import robust_problem  # noqa: E402
 from optim.robust.sweep import sample_design, sweep  # noqa: E402
-from service.app import create_app  # noqa: E402
-from service.config import Settings  # noqa: E402
 
 DASK = Path(sys.executable).with_name("dask")
 
@@ -186,26 +183,16 @@ def test_a_worker_killed_mid_sweep_loses_no_chunk(rp, processes, tmp_path):
 
 
 @pytest.fixture(scope="module")
-def dask_jobs(cluster, tmp_path_factory):
+def dask_jobs(cluster, tmp_path_factory, job_app):
     db = tmp_path_factory.mktemp("dask-jobs") / "jobs.sqlite3"
-    app = create_app(Settings(job_db=str(db), workers=2, dask_scheduler=cluster.scheduler_address))
-    with TestClient(app) as c:
+    with job_app(db, workers=2, dask_scheduler=cluster.scheduler_address) as c:
         yield c
-
-
-def wait(client, job_id, until, polls=1200):
-    for _ in range(polls):
-        j = client.get(f"/v1/jobs/{job_id}").json()
-        if until(j):
-            return j
-        time.sleep(0.1)
-    raise AssertionError(f"job never reached the state: {j}")
 
 
 SWEEP = {"designs": 24, "chunk_size": 4, "sampler": "lhs", "seed": 2}
 
 
-def test_sweep_job_on_dask_matches_the_local_job(dask_jobs, cluster, tmp_path):
+def test_sweep_job_on_dask_matches_the_local_job(dask_jobs, cluster, tmp_path, job_app):
     from service.jobs.dask_executor import DaskExecutor
 
     assert isinstance(dask_jobs.app.state.jobs.executor, DaskExecutor)
@@ -216,7 +203,7 @@ def test_sweep_job_on_dask_matches_the_local_job(dask_jobs, cluster, tmp_path):
         r = dask_jobs.post("/v1/jobs", json={"kind": "sweep", "request": SWEEP})
         assert r.status_code == 202, r.text
         assert r.json()["progress"] == {"done": 0, "total": 6, "unit": "chunks"}
-        j = wait(dask_jobs, r.json()["id"], lambda j: j["status"] not in ("queued", "running"))
+        j = dask_jobs.wait(r.json()["id"], lambda j: j["status"] not in ("queued", "running"))
     # the job's chunks ran as tasks of their own on the cluster (fanned out from the
     # job's task through worker_client), one per chunk
     chunk_tasks = {d["key"] for d in stream.data if str(d["key"]).startswith("seatopt-sweep-")}
@@ -224,10 +211,9 @@ def test_sweep_job_on_dask_matches_the_local_job(dask_jobs, cluster, tmp_path):
     assert j["status"] == "succeeded", j
     assert j["progress"] == {"done": 6, "total": 6, "unit": "chunks"}
     # persisted: read back from the store, equal to the same job run locally
-    app = create_app(Settings(job_db=str(tmp_path / "local.sqlite3"), workers=1))
-    with TestClient(app) as local:
+    with job_app(tmp_path / "local.sqlite3") as local:
         lr = local.post("/v1/jobs", json={"kind": "sweep", "request": SWEEP}).json()
-        lj = wait(local, lr["id"], lambda j: j["status"] not in ("queued", "running"))
+        lj = local.wait(lr["id"], lambda j: j["status"] not in ("queued", "running"))
     assert lj["status"] == "succeeded"
     assert j["result"] == lj["result"]
     assert j["result"]["objective"] == "a8_m_s2" and j["result"]["rows"] == 24 * 10 * 3
@@ -239,7 +225,7 @@ def test_cancel_a_running_dask_job_stops_it_cooperatively(dask_jobs, kind):
 
     r = dask_jobs.post("/v1/jobs", json={"kind": kind, "request": LONG_JOBS[kind]})
     job = r.json()
-    wait(dask_jobs, job["id"], lambda j: j["status"] == "running")
+    dask_jobs.wait(job["id"], lambda j: j["status"] == "running")
     time.sleep(0.5)  # inside the computation
     r = dask_jobs.delete(f"/v1/jobs/{job['id']}")
     assert r.status_code == 200, r.text
@@ -263,7 +249,7 @@ def test_a_failing_dask_job_reports_problem_details(dask_jobs):
     }
     r = dask_jobs.post("/v1/jobs", json={"kind": "doe", "request": bad})
     assert r.status_code == 202, r.text
-    j = wait(dask_jobs, r.json()["id"], lambda j: j["status"] not in ("queued", "running"))
+    j = dask_jobs.wait(r.json()["id"], lambda j: j["status"] not in ("queued", "running"))
     assert j["status"] == "failed" and j["result"] is None
     assert j["error"]["status"] == 422
     assert j["error"]["errors"][0]["field"].startswith("request.")
@@ -285,18 +271,13 @@ def test_seatopt_sweep_cli_on_a_scheduler_writes_the_local_table(cluster, tmp_pa
     same_table(read(local["path"]), read(remote["path"]))
 
 
-def test_the_app_closes_its_dask_client_when_it_stops(cluster, tmp_path):
+def test_the_app_closes_its_dask_client_when_it_stops(cluster, tmp_path, job_app):
     from test_service_jobs import DOE
 
-    app = create_app(
-        Settings(
-            job_db=str(tmp_path / "j.sqlite3"), workers=1, dask_scheduler=cluster.scheduler_address
-        )
-    )
-    with TestClient(app) as c:
+    with job_app(tmp_path / "j.sqlite3", dask_scheduler=cluster.scheduler_address) as c:
         r = c.post("/v1/jobs", json={"kind": "doe", "request": DOE})
-        assert wait(c, r.json()["id"], lambda j: j["status"] == "succeeded")
-        executor = app.state.jobs.executor
+        assert c.wait(r.json()["id"], lambda j: j["status"] == "succeeded")
+        executor = c.app.state.jobs.executor
         client = executor._client
         assert client is not None and client.status == "running"
         # the preload plugin readied both workers of the cluster
@@ -305,7 +286,7 @@ def test_the_app_closes_its_dask_client_when_it_stops(cluster, tmp_path):
     assert executor._client is None and client.status == "closed"
 
 
-def test_a_job_whose_dask_worker_is_killed_completes_on_another(tmp_path):
+def test_a_job_whose_dask_worker_is_killed_completes_on_another(tmp_path, job_app):
     """SIGKILL the worker computing a job: Dask re-runs the task on the other
     worker, the job succeeds with the seeded result, nothing is lost."""
     request = {"method": "ga", "pop_size": 40, "generations": 400, "seed": 3}
@@ -315,16 +296,13 @@ def test_a_job_whose_dask_worker_is_killed_completes_on_another(tmp_path):
     ):
         obs.wait_for_workers(2, timeout=60)
         pids = obs.run(os.getpid)
-        app = create_app(
-            Settings(job_db=str(tmp_path / "j.sqlite3"), workers=1, dask_scheduler=addr)
-        )
-        with TestClient(app) as c:
+        with job_app(tmp_path / "j.sqlite3", dask_scheduler=addr) as c:
             job = c.post("/v1/jobs", json={"kind": "optimise", "request": request}).json()
-            wait(c, job["id"], lambda j: j["progress"]["done"] >= 5)
+            c.wait(job["id"], lambda j: j["progress"]["done"] >= 5)
             busy = [a for a, keys in obs.processing().items() if keys]
             assert len(busy) == 1, obs.processing()
             os.kill(pids[busy[0]], signal.SIGKILL)
-            j = wait(c, job["id"], lambda j: j["status"] not in ("queued", "running"), polls=3000)
+            j = c.wait(job["id"], lambda j: j["status"] not in ("queued", "running"), polls=3000)
             assert len(obs.scheduler_info()["workers"]) == 1  # it did die
     assert j["status"] == "succeeded", j
     assert j["progress"]["done"] == 400
@@ -367,22 +345,19 @@ def test_a_task_whose_api_went_away_stops_computing(cluster):
         assert stopped_after < 3, stopped_after
 
 
-def test_losing_the_scheduler_requeues_running_jobs_and_keeps_new_ones_queued(tmp_path):
+def test_losing_the_scheduler_requeues_running_jobs_and_keeps_new_ones_queued(tmp_path, job_app):
     """The scheduler dies under a running job: the job goes back to the queue (not
     'cancelled'), jobs submitted meanwhile wait (not 'failed'), and once a
     scheduler and a worker answer again on the same address every job succeeds."""
     from test_service_jobs import DOE
 
     with _processes(n_workers=1) as (addr, workers, scheduler):
-        app = create_app(
-            Settings(job_db=str(tmp_path / "j.sqlite3"), workers=1, dask_scheduler=addr)
-        )
-        with TestClient(app) as c:
+        with job_app(tmp_path / "j.sqlite3", dask_scheduler=addr) as c:
             request = {"method": "ga", "pop_size": 40, "generations": 150, "seed": 3}
             job = c.post("/v1/jobs", json={"kind": "optimise", "request": request}).json()
-            wait(c, job["id"], lambda j: j["status"] == "running" and j["progress"]["done"] >= 1)
+            c.wait(job["id"], lambda j: j["status"] == "running" and j["progress"]["done"] >= 1)
             os.kill(scheduler.pid, signal.SIGKILL)
-            j = wait(c, job["id"], lambda j: j["status"] != "running", polls=600)
+            j = c.wait(job["id"], lambda j: j["status"] != "running", polls=600)
             assert j["status"] == "queued", j  # not "cancelled", nor "failed"
             # re-queued as lost; then (its next start failing) waiting for the cluster
             assert j["message"].startswith(
@@ -401,7 +376,7 @@ def test_losing_the_scheduler_requeues_running_jobs_and_keeps_new_ones_queued(tm
             back.append(_spawn("worker", addr, "--nthreads", "1", "--no-nanny", "--no-dashboard"))
             try:
                 done = [
-                    wait(c, i, lambda j: j["status"] not in ("queued", "running"), polls=1800)
+                    c.wait(i, lambda j: j["status"] not in ("queued", "running"), polls=1800)
                     for i in (job["id"], later["id"])
                 ]
             finally:
@@ -414,24 +389,24 @@ def test_losing_the_scheduler_requeues_running_jobs_and_keeps_new_ones_queued(tm
     assert not any(d["message"].startswith("queued:") for d in done), done
 
 
-def test_cancelling_jobs_still_waiting_for_a_worker_thread_releases_them(cluster, tmp_path):
+def test_cancelling_jobs_still_waiting_for_a_worker_thread_releases_them(
+    cluster, tmp_path, job_app
+):
     """More jobs than the cluster's 2 worker threads: the 2 computing stop
     cooperatively, the 2 waiting on the scheduler are released at once (they would
     otherwise see the stop only when they start)."""
     from test_service_jobs import LONG_GA
 
-    app = create_app(
-        Settings(
-            job_db=str(tmp_path / "j.sqlite3"), workers=4, dask_scheduler=cluster.scheduler_address
-        )
-    )
-    with TestClient(app) as c, distributed.Client(cluster, set_as_default=False) as observer:
+    with (
+        job_app(tmp_path / "j.sqlite3", workers=4, dask_scheduler=cluster.scheduler_address) as c,
+        distributed.Client(cluster, set_as_default=False) as observer,
+    ):
         ids = [
             c.post("/v1/jobs", json={"kind": "optimise", "request": LONG_GA}).json()["id"]
             for _ in range(4)
         ]
         for i in ids:
-            wait(c, i, lambda j: j["status"] == "running")
+            c.wait(i, lambda j: j["status"] == "running")
         for _ in range(300):  # two tasks computing, two waiting for a thread
             if _executing(observer) == 2:
                 break
@@ -472,7 +447,7 @@ def test_finished_jobs_leave_no_state_on_the_scheduler(dask_jobs, cluster):
             for _ in range(3)
         ]
         for i in ids:
-            j = wait(dask_jobs, i, lambda j: j["status"] not in ("queued", "running"))
+            j = dask_jobs.wait(i, lambda j: j["status"] not in ("queued", "running"))
             assert j["status"] == "succeeded"
         for _ in range(50):  # the dispatcher forgets a job just after persisting it
             left = set(observer.run_on_scheduler(per_job_state)) - before

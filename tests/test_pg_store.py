@@ -10,16 +10,11 @@ import shutil
 import socket
 import subprocess
 import tempfile
-import time
 
 import pytest
 
 pytest.importorskip("psycopg", reason="needs the [dask] extra")
 
-from fastapi.testclient import TestClient  # noqa: E402
-
-from service.app import create_app  # noqa: E402
-from service.config import Settings  # noqa: E402
 from service.jobs.pg_store import PgJobStore  # noqa: E402
 
 CUSHION = [
@@ -88,29 +83,12 @@ def url(pg_url):
     return pg_url
 
 
-def wait(client, job_id, until, polls=1200):
-    for _ in range(polls):
-        j = client.get(f"/v1/jobs/{job_id}").json()
-        if until(j):
-            return j
-        time.sleep(0.1)
-    raise AssertionError(f"job never reached the state: {j}")
-
-
-def finished(j):
-    return j["status"] not in ("queued", "running")
-
-
-def app(url, **kw):
-    return TestClient(create_app(Settings(job_db=url, workers=kw.pop("workers", 1), **kw)))
-
-
-def test_jobs_through_the_api_on_postgresql(url):
-    with app(url) as c:
+def test_jobs_through_the_api_on_postgresql(url, job_app):
+    with job_app(url) as c:
         ids = [c.post("/v1/jobs", json={"kind": "doe", "request": DOE}).json()["id"] for _ in "ab"]
         assert isinstance(c.app.state.jobs.store, PgJobStore)
         for job_id in ids:
-            j = wait(c, job_id, finished)
+            j = c.wait(job_id)
             assert j["status"] == "succeeded", j
             assert j["progress"] == {"done": 14, "total": 14, "unit": "runs"}
         assert j["result"] == c.post("/v1/doe", json=DOE).json()
@@ -121,11 +99,11 @@ def test_jobs_through_the_api_on_postgresql(url):
         assert c.get("/v1/jobs", params={"status": "failed"}).json()["items"] == []
 
 
-def test_two_replicas_share_the_store_and_cancel_each_others_jobs(url):
-    with app(url) as a:
+def test_two_replicas_share_the_store_and_cancel_each_others_jobs(url, job_app):
+    with job_app(url) as a:
         long = a.post("/v1/jobs", json={"kind": "optimise", "request": LONG_GA}).json()
-        wait(a, long["id"], lambda j: j["status"] == "running" and j["progress"]["done"] >= 1)
-        with app(url) as b:
+        a.wait(long["id"], lambda j: j["status"] == "running" and j["progress"]["done"] >= 1)
+        with job_app(url) as b:
             # B starting up does not take over A's live job
             b.get("/v1/jobs")  # opens B's store and starts B's dispatcher (recovery)
             j = b.get(f"/v1/jobs/{long['id']}").json()
@@ -134,7 +112,7 @@ def test_two_replicas_share_the_store_and_cancel_each_others_jobs(url):
             ids = [b.post("/v1/jobs", json={"kind": "doe", "request": DOE}).json()["id"]]
             ids += [a.post("/v1/jobs", json={"kind": "doe", "request": DOE}).json()["id"]]
             for job_id in ids:
-                assert wait(a, job_id, finished)["status"] == "succeeded"
+                assert a.wait(job_id)["status"] == "succeeded"
                 assert b.get(f"/v1/jobs/{job_id}").json()["attempts"] == 1
             # a cancel through B stops the job A runs
             r = b.delete(f"/v1/jobs/{long['id']}")
@@ -144,7 +122,7 @@ def test_two_replicas_share_the_store_and_cancel_each_others_jobs(url):
         assert a.app.state.jobs.running == 0
 
 
-def test_a_dead_replicas_running_job_is_requeued_and_run(url):
+def test_a_dead_replicas_running_job_is_requeued_and_run(url, job_app):
     dead = PgJobStore(url)
     job_id = dead.add("doe", DOE, 14, "runs")
     assert dead.mark_running(job_id)
@@ -153,19 +131,19 @@ def test_a_dead_replicas_running_job_is_requeued_and_run(url):
 
     with psycopg.connect(url, autocommit=True) as c:
         c.execute("UPDATE jobs SET heartbeat_at = now() - interval '1 hour'")
-    with app(url) as c:
+    with job_app(url) as c:
         c.get("/v1/jobs")
-        j = wait(c, job_id, finished)
+        j = c.wait(job_id)
     assert j["status"] == "succeeded" and j["attempts"] == 2
     assert j["message"].startswith("re-queued: the server stopped during attempt 1")
 
 
-def test_a_running_replica_takes_over_a_replica_that_dies_meanwhile(url):
+def test_a_running_replica_takes_over_a_replica_that_dies_meanwhile(url, job_app):
     """Recovery is not only at start-up: a replica already running re-queues (and
     runs) the jobs of a replica whose heartbeat stops while it runs."""
     import psycopg
 
-    with app(url) as c:
+    with job_app(url) as c:
         c.get("/v1/jobs")  # this replica is up and dispatching
         dead = PgJobStore(url)
         job_id = dead.add("doe", DOE, 14, "runs")
@@ -177,6 +155,6 @@ def test_a_running_replica_takes_over_a_replica_that_dies_meanwhile(url):
                 (job_id,),
             )
         # within one recovery period (5 s) of the heartbeat going stale
-        j = wait(c, job_id, finished)
+        j = c.wait(job_id)
     assert j["status"] == "succeeded" and j["attempts"] == 2
     assert j["message"].startswith("re-queued: the server stopped during attempt 1")

@@ -7,10 +7,6 @@ from __future__ import annotations
 import time
 
 import pytest
-from fastapi.testclient import TestClient
-
-from service.app import create_app
-from service.config import Settings
 
 CUSHION = [
     {"name": "beam_length", "low": 0.004, "high": 0.0117},
@@ -21,38 +17,16 @@ LONG_GA = {"method": "ga", "pop_size": 40, "generations": 1000, "seed": 1}
 
 
 @pytest.fixture(scope="module")
-def client(tmp_path_factory):
-    db = tmp_path_factory.mktemp("jobs") / "jobs.sqlite3"
-    app = create_app(Settings(job_db=str(db), workers=1, max_queued_jobs=3))
-    with TestClient(app) as c:
+def client(tmp_path_factory, job_app):
+    with job_app(tmp_path_factory.mktemp("jobs") / "jobs.sqlite3", max_queued_jobs=3) as c:
         yield c
 
 
-def wait(client, job_id, until, polls=3000):
-    for _ in range(polls):
-        j = client.get(f"/v1/jobs/{job_id}").json()
-        if until(j):
-            return j
-        time.sleep(0.1)
-    raise AssertionError(f"job never reached the state: {j}")
-
-
-def finished(j):
-    return j["status"] not in ("queued", "running")
-
-
-def submit(client, kind, request):
-    r = client.post("/v1/jobs", json={"kind": kind, "request": request})
-    assert r.status_code == 202, r.text
-    assert r.headers["location"] == f"/v1/jobs/{r.json()['id']}"
-    return r.json()
-
-
 def test_doe_job_result_is_the_synchronous_body(client):
-    job = submit(client, "doe", DOE)
+    job = client.submit("doe", DOE)
     assert job["status"] in ("queued", "running") and job["result"] is None
     assert job["progress"]["unit"] == "runs" and job["progress"]["total"] == 14
-    j = wait(client, job["id"], finished)
+    j = client.wait(job["id"])
     assert j["status"] == "succeeded", j
     assert j["progress"] == {"done": 14, "total": 14, "unit": "runs"}
     assert j["created_at"] <= j["started_at"] <= j["finished_at"]
@@ -61,9 +35,9 @@ def test_doe_job_result_is_the_synchronous_body(client):
 
 def test_optimise_job_reports_starts_and_matches_the_route(client):
     req = {"starts": 1, "basins": 2}  # 2 screened starts, then 1 hypercube start
-    job = submit(client, "optimise", req)
+    job = client.submit("optimise", req)
     assert job["progress"]["total"] == 3 and job["progress"]["unit"] == "starts"
-    j = wait(client, job["id"], finished)
+    j = client.wait(job["id"])
     assert j["status"] == "succeeded" and j["progress"]["done"] == 3
     sync = client.post("/v1/optimise", json=req).json()
     assert j["result"]["design"] == sync["design"]
@@ -74,10 +48,10 @@ def test_optimise_job_reports_starts_and_matches_the_route(client):
 
 
 def test_cancel_a_running_job_stops_it_and_frees_the_worker(client):
-    job = submit(client, "optimise", LONG_GA)
+    job = client.submit("optimise", LONG_GA)
     assert job["progress"]["unit"] == "generations"
-    wait(client, job["id"], lambda j: j["status"] == "running" and j["progress"]["done"] >= 1)
-    queued = submit(client, "doe", DOE)  # waits for the only worker
+    client.wait(job["id"], lambda j: j["status"] == "running" and j["progress"]["done"] >= 1)
+    queued = client.submit("doe", DOE)  # waits for the only worker
     r = client.delete(f"/v1/jobs/{job['id']}")
     assert r.status_code == 200, r.text
     j = r.json()
@@ -85,7 +59,7 @@ def test_cancel_a_running_job_stops_it_and_frees_the_worker(client):
     assert j["message"].startswith("cancelled:")
     assert j["progress"]["done"] < 1000
     # the freed worker runs the queued job
-    assert wait(client, queued["id"], finished)["status"] == "succeeded"
+    assert client.wait(queued["id"])["status"] == "succeeded"
     assert client.app.state.jobs.running == 0
     after = client.get(f"/v1/jobs/{job['id']}").json()
     assert after["progress"] == j["progress"] and after["status"] == "cancelled"
@@ -106,8 +80,8 @@ LONG_JOBS = {
 
 @pytest.mark.parametrize("kind", sorted(LONG_JOBS))
 def test_every_long_kind_stops_cooperatively_when_cancelled(client, kind):
-    job = submit(client, kind, LONG_JOBS[kind])
-    wait(client, job["id"], lambda j: j["status"] == "running")
+    job = client.submit(kind, LONG_JOBS[kind])
+    client.wait(job["id"], lambda j: j["status"] == "running")
     time.sleep(0.5)  # inside the computation, past the worker's start-up
     j = client.delete(f"/v1/jobs/{job['id']}").json()
     assert j["status"] == "cancelled", j
@@ -117,8 +91,8 @@ def test_every_long_kind_stops_cooperatively_when_cancelled(client, kind):
 
 
 def test_cancel_a_queued_job(client):
-    running = submit(client, "optimise", LONG_GA)
-    queued = submit(client, "doe", DOE)
+    running = client.submit("optimise", LONG_GA)
+    queued = client.submit("doe", DOE)
     r = client.delete(f"/v1/jobs/{queued['id']}")
     assert r.status_code == 200 and r.json()["status"] == "cancelled"
     assert r.json()["message"] == "cancelled before it started"
@@ -126,9 +100,9 @@ def test_cancel_a_queued_job(client):
 
 
 def test_list_filters_by_status_and_paginates(client):
-    ids = [submit(client, "doe", DOE)["id"] for _ in range(3)]
+    ids = [client.submit("doe", DOE)["id"] for _ in range(3)]
     for i in ids:
-        wait(client, i, finished)
+        client.wait(i)
     r = client.get("/v1/jobs", params={"limit": 2})
     assert r.status_code == 200
     page = r.json()
@@ -147,9 +121,9 @@ def test_list_filters_by_status_and_paginates(client):
 
 
 def test_full_queue_is_a_429_with_retry_after(client):
-    first = submit(client, "optimise", LONG_GA)
-    wait(client, first["id"], lambda j: j["status"] == "running")
-    queued = [submit(client, "doe", DOE) for _ in range(3)]
+    first = client.submit("optimise", LONG_GA)
+    client.wait(first["id"], lambda j: j["status"] == "running")
+    queued = [client.submit("doe", DOE) for _ in range(3)]
     r = client.post("/v1/jobs", json={"kind": "doe", "request": DOE})
     assert r.status_code == 429 and int(r.headers["retry-after"]) >= 1
     assert r.headers["content-type"] == "application/problem+json"
@@ -159,8 +133,7 @@ def test_full_queue_is_a_429_with_retry_after(client):
 
 def test_a_failing_job_reports_problem_details(client):
     # a LHS DOE over a factor that is not a design variable builds but cannot evaluate
-    job = submit(
-        client,
+    job = client.submit(
         "doe",
         {
             "kind": "lhs",
@@ -169,7 +142,7 @@ def test_a_failing_job_reports_problem_details(client):
             "factors": [{"name": "colour", "low": 0, "high": 1}],
         },
     )
-    j = wait(client, job["id"], finished)
+    j = client.wait(job["id"])
     assert j["status"] == "failed" and j["result"] is None
     assert j["error"]["status"] == 422
     assert j["error"]["errors"][0]["field"].startswith("request.")
@@ -206,9 +179,9 @@ def test_unknown_job_is_a_404_problem(client):
 
 
 def test_study_job_can_be_cancelled(client):
-    job = submit(client, "study", {"starts": 2})
+    job = client.submit("study", {"starts": 2})
     assert job["progress"] == {"done": 0, "total": 10, "unit": "steps"}
-    wait(client, job["id"], lambda j: j["status"] == "running")
+    client.wait(job["id"], lambda j: j["status"] == "running")
     r = client.delete(f"/v1/jobs/{job['id']}")
     assert r.status_code == 200 and r.json()["status"] == "cancelled"
     assert client.app.state.jobs.running == 0

@@ -4,11 +4,7 @@ from __future__ import annotations
 
 import typing
 
-from fastapi.testclient import TestClient
-
 from service import operations
-from service.app import create_app
-from service.config import Settings
 from service.schemas import JobKind, ProgressUnit
 
 
@@ -17,9 +13,8 @@ def test_every_job_kind_is_in_the_job_schemas():
     assert "chunks" in typing.get_args(ProgressUnit)
 
 
-def test_a_sweep_over_the_row_limit_is_a_422_naming_designs(tmp_path):
-    app = create_app(Settings(job_db=str(tmp_path / "jobs.sqlite3"), workers=1))
-    with TestClient(app) as c:
+def test_a_sweep_over_the_row_limit_is_a_422_naming_designs(tmp_path, job_app):
+    with job_app(tmp_path / "jobs.sqlite3") as c:
         # 65,536 designs x 10 occupants x 3 scenarios > 200,000 rows
         r = c.post("/v1/jobs", json={"kind": "sweep", "request": {"designs": 65_536}})
         assert r.status_code == 422, r.text
