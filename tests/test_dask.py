@@ -314,6 +314,40 @@ def test_a_job_whose_dask_worker_is_killed_completes_on_another(tmp_path, job_ap
     assert j["result"]["design"] == local["design"]
 
 
+def test_a_dask_job_hands_its_plan_to_the_operation(monkeypatch):
+    """The plan is an argument of the job's task: on an in-process cluster the task
+    sees the patched ``operations.run`` and returns what it was handed."""
+    from service import operations
+    from service.jobs.dask_executor import DaskExecutor
+
+    def run(kind, request, *, plan=None, progress=None, should_stop=None):
+        progress(1)
+        return {"kind": kind, "request": request, "plan": plan, "stop": should_stop()}
+
+    monkeypatch.setattr(operations, "run", run)
+    with distributed.LocalCluster(
+        n_workers=1, threads_per_worker=1, processes=False, dashboard_address=None
+    ) as local:
+        executor = DaskExecutor(local.scheduler_address)
+        try:
+            handle = executor.start("doe", {"n": 1}, plan={"design": [[0.5, 1.0]]})
+            messages = []
+            for _ in range(600):
+                messages += handle.poll()
+                if handle.done:
+                    break
+                time.sleep(0.05)
+        finally:
+            executor.close()
+    assert messages[-1].kind == "result", messages
+    assert messages[-1].data == {
+        "kind": "doe",
+        "request": {"n": 1},
+        "plan": {"design": [[0.5, 1.0]]},
+        "stop": False,
+    }
+
+
 def _executing(client) -> int:
     """Tasks computing on the cluster's workers right now."""
     return sum(client.run(lambda dask_worker: dask_worker.state.executing_count).values())
