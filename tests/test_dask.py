@@ -326,7 +326,11 @@ def test_a_dask_job_hands_its_plan_to_the_operation(monkeypatch):
 
     monkeypatch.setattr(operations, "run", run)
     with distributed.LocalCluster(
-        n_workers=1, threads_per_worker=1, processes=False, dashboard_address=None
+        n_workers=1,
+        threads_per_worker=1,
+        processes=False,
+        dashboard_address=None,
+        worker_dashboard_address=None,
     ) as local:
         executor = DaskExecutor(local.scheduler_address)
         try:
