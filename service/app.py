@@ -11,13 +11,12 @@ from fastapi.middleware.gzip import GZipMiddleware
 from fastapi.routing import APIRoute
 
 import optim
-
-from . import examples, problems
-from .config import Settings
-from .deps import manager
-from .executor import ProcessExecutor
-from .limits import BodyLimit, HeavyGate, HeavyGateMiddleware
-from .routers import ROUTERS
+from service.api import examples, problems
+from service.api.deps import manager
+from service.api.limits import BodyLimit, HeavyGate, HeavyGateMiddleware
+from service.api.routes import ROUTERS
+from service.config import Settings
+from service.executor import ProcessExecutor
 
 __all__ = ["create_app"]
 

@@ -319,7 +319,9 @@ class JobManager:
 
     # -- API ----------------------------------------------------------------------
 
-    def submit(self, kind: str, request: dict[str, Any], total: int, unit: str) -> str:
+    def submit(
+        self, kind: str, request: dict[str, Any], total: int, unit: str, plan: Any = None
+    ) -> str:
         """Store a job (committed before returning) and wake the dispatcher."""
         if self.store.count("queued") >= self.max_queued:
             raise TooBusy(

@@ -136,7 +136,7 @@ def test_study_figure_needs_a_succeeded_study_job(client):
 def test_study_methods_figure_is_the_cli_plot(tmp_path):
     # The route draws a study result's methods with optim.reports.study.plot_methods, the
     # function run_study uses for study_methods.png.
-    from service import operations
+    from service.operations import figures as operations
 
     result = {
         "methods": [

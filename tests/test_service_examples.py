@@ -21,7 +21,7 @@ from fastapi.routing import APIRoute
 from fastapi.testclient import TestClient
 from pydantic import TypeAdapter
 
-from service import examples
+from service.api import examples
 from service.app import create_app
 from service.config import Settings
 

@@ -9,11 +9,12 @@ from fastapi.testclient import TestClient
 from service import operations
 from service.app import create_app
 from service.config import Settings
-from service.schemas import JobKind, ProgressUnit
+from service.operations.registry import JOB_SCHEMAS
+from service.schemas.jobs import ProgressUnit
 
 
 def test_every_job_kind_is_in_the_job_schemas():
-    assert set(typing.get_args(JobKind)) == set(operations.JOB_KINDS)
+    assert set(typing.get_args(JOB_SCHEMAS.kind)) == set(operations.JOB_KINDS)
     assert "chunks" in typing.get_args(ProgressUnit)
 
 

@@ -26,7 +26,7 @@ Two seeded generators:
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Literal
+from typing import Literal, get_args
 
 import numpy as np
 
@@ -34,6 +34,7 @@ from optim.errors import InvalidInputError
 from optim.validation import check_positive
 
 __all__ = [
+    "RoadClass",
     "ROAD_CLASSES",
     "N0",
     "class_gd0",
@@ -46,7 +47,9 @@ __all__ = [
 ]
 
 #: ISO 8608 classes.
-ROAD_CLASSES: tuple[str, ...] = ("A", "B", "C", "D", "E", "F", "G", "H")
+RoadClass = Literal["A", "B", "C", "D", "E", "F", "G", "H"]
+#: ISO 8608 classes, A (best) to H.
+ROAD_CLASSES: tuple[str, ...] = get_args(RoadClass)
 
 #: Reference wavenumber, cycles/m.
 N0 = 0.1

@@ -15,7 +15,7 @@ import dataclasses
 import math
 from collections.abc import Mapping
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, Literal, get_args
 
 from optim.numerics import NUMPY
 from optim.physics.cushion import HoneycombCushion, cushion_stiffness_damping
@@ -28,6 +28,7 @@ from optim.physics.model import SystemParameters
 from optim.validation import check_positive, check_range
 
 __all__ = [
+    "DesignVariable",
     "DESIGN_VARIABLES",
     "DESIGN_SYMBOLS",
     "Design",
@@ -36,8 +37,8 @@ __all__ = [
     "component_parameters",
 ]
 
-#: Names of the seven design variables, in the study's order.
-DESIGN_VARIABLES: tuple[str, ...] = (
+#: Name of a design variable.
+DesignVariable = Literal[
     "beam_length",
     "vertical_length",
     "horizontal_length",
@@ -45,7 +46,9 @@ DESIGN_VARIABLES: tuple[str, ...] = (
     "bar_length",
     "spring_stiffness",
     "theta_deg",
-)
+]
+#: Names of the seven design variables, in the study's order.
+DESIGN_VARIABLES: tuple[str, ...] = get_args(DesignVariable)
 
 #: The study's symbols for the design variables.
 DESIGN_SYMBOLS: dict[str, str] = {

@@ -23,7 +23,7 @@ from __future__ import annotations
 
 import dataclasses
 from dataclasses import dataclass
-from typing import Any, Literal, cast
+from typing import Any, Literal, cast, get_args
 
 import numpy as np
 
@@ -31,6 +31,7 @@ from optim.errors import InvalidInputError
 from optim.validation import check_nonnegative, check_positive, check_range
 
 __all__ = [
+    "DofName",
     "DOF_NAMES",
     "FLOOR_DOF",
     "SystemParameters",
@@ -41,16 +42,10 @@ __all__ = [
     "state_space",
 ]
 
+#: Name of a degree of freedom.
+DofName = Literal["seat", "pelvis", "upper_body", "viscera", "head", "vehicle_body", "wheel"]
 #: Names of the seven degrees of freedom, index 0 is z1.
-DOF_NAMES: tuple[str, ...] = (
-    "seat",
-    "pelvis",
-    "upper_body",
-    "viscera",
-    "head",
-    "vehicle_body",
-    "wheel",
-)
+DOF_NAMES: tuple[str, ...] = get_args(DofName)
 
 #: Index of the vehicle body (the seat's floor), the ``floor`` reference.
 FLOOR_DOF: int = DOF_NAMES.index("vehicle_body")

@@ -26,7 +26,7 @@ from __future__ import annotations
 
 import dataclasses
 from collections.abc import Mapping
-from typing import Any, cast
+from typing import Any, Literal, cast, get_args
 
 from optim.errors import InvalidInputError
 from optim.physics.cushion import HoneycombCushion
@@ -35,6 +35,7 @@ from optim.physics.isolator import DoubleDiamondIsolator
 from optim.physics.model import SystemParameters
 
 __all__ = [
+    "PresetName",
     "PRESET_NAMES",
     "get_preset",
     "make_preset",
@@ -89,7 +90,10 @@ STUDY_CALIBRATED_FIT: dict[str, float] = {
     "c2": 553.9031224788533,
 }
 
-PRESET_NAMES: tuple[str, ...] = ("literature", "study-calibrated")
+#: Name of a built-in preset.
+PresetName = Literal["literature", "study-calibrated"]
+#: The built-in presets, in the order they are listed.
+PRESET_NAMES: tuple[str, ...] = get_args(PresetName)
 
 
 def make_preset(

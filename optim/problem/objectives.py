@@ -21,7 +21,7 @@ from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
-from typing import Literal
+from typing import Literal, get_args
 
 import numpy as np
 
@@ -33,6 +33,7 @@ from optim.physics.response import band_peak, frequency_grid, frequency_response
 from optim.validation import check_positive
 
 __all__ = [
+    "ObjectiveKind",
     "OBJECTIVE_KINDS",
     "COMFORT_KINDS",
     "Objective",
@@ -42,7 +43,9 @@ __all__ = [
 ]
 
 ObjectiveKind = Literal["at_frequency", "band_peak", "weighted_rms", "vdv", "a8"]
-OBJECTIVE_KINDS: tuple[str, ...] = ("at_frequency", "band_peak", "weighted_rms", "vdv", "a8")
+#: Kind of an objective.
+ObjectiveKind = Literal["at_frequency", "band_peak", "weighted_rms", "vdv", "a8"]
+OBJECTIVE_KINDS: tuple[str, ...] = get_args(ObjectiveKind)
 COMFORT_KINDS: tuple[str, ...] = ("weighted_rms", "vdv", "a8")
 
 

@@ -3,22 +3,18 @@
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Any
+from typing import Any, Literal, get_args
 
 from optim.problem.constraints import ConstraintRow
 
-__all__ = ["STATUSES", "SolveResult"]
+__all__ = ["STATUSES", "SolveResult", "SolveStatus"]
 
-#: Statuses a result may carry.
-STATUSES = (
-    "optimal",
-    "acceptable",
-    "infeasible",
-    "max_iterations",
-    "time_limit",
-    "cancelled",
-    "failed",
-)
+#: Status of a solve.
+SolveStatus = Literal[
+    "optimal", "acceptable", "infeasible", "max_iterations", "time_limit", "cancelled", "failed"
+]
+#: Every status a solve reports.
+STATUSES: tuple[str, ...] = get_args(SolveStatus)
 
 
 @dataclass(frozen=True, slots=True, kw_only=True)

@@ -27,7 +27,7 @@ from __future__ import annotations
 
 import time
 from collections.abc import Callable
-from typing import Any, Literal
+from typing import Any, Literal, get_args
 
 import numpy as np
 
@@ -41,10 +41,12 @@ from optim.solvers.ga import solve_ga
 from optim.solvers.nlp import DEFAULT_BASINS, DEFAULT_SCREENING, DEFAULT_STARTS, solve_nlp
 from optim.solvers.qp import optimise_surface
 
-__all__ = ["METHODS", "optimise", "experiment_region", "result_dict"]
+__all__ = ["Method", "METHODS", "optimise", "experiment_region", "result_dict"]
 
 Method = Literal["nlp", "ga", "rsm-qp", "taguchi"]
-METHODS: tuple[str, ...] = ("nlp", "ga", "rsm-qp", "taguchi")
+#: Name of an optimisation method.
+Method = Literal["nlp", "ga", "rsm-qp", "taguchi"]
+METHODS: tuple[str, ...] = get_args(Method)
 
 
 def optimise(

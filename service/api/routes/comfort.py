@@ -4,10 +4,15 @@ from __future__ import annotations
 
 from fastapi import APIRouter, Request
 
-from .. import operations as ops
-from ..deps import SettingsDep
-from ..problems import documented
-from ..schemas import ComfortRequest, ComfortResponse, SimulateRequest, SimulateResponse
+from service.api.deps import SettingsDep
+from service.api.problems import documented
+from service.operations import comfort as ops
+from service.schemas.comfort import (
+    ComfortRequest,
+    ComfortResponse,
+    SimulateRequest,
+    SimulateResponse,
+)
 
 __all__ = ["router"]
 

@@ -4,9 +4,10 @@ from __future__ import annotations
 
 from fastapi import APIRouter
 
-from .. import operations as ops
-from ..problems import documented
-from ..schemas import (
+from service.api.deps import SettingsDep
+from service.api.problems import documented
+from service.operations import doe as ops
+from service.schemas.doe import (
     AnovaRequest,
     AnovaResponse,
     DoeRequest,
@@ -21,9 +22,9 @@ router = APIRouter(tags=["doe"], responses=documented(400, 413, 422, 500))
 
 
 @router.post("/v1/doe", response_model=DoeResponse, name="doe")
-def doe(req: DoeRequest) -> DoeResponse:
+def doe(req: DoeRequest, cfg: SettingsDep) -> DoeResponse:
     """Build a design (CCD, factorial, Box-Behnken, LHS), optionally evaluated on the model."""
-    return ops.doe(req)
+    return ops.doe(req, built=ops.prepare_doe(req, cfg).product)
 
 
 @router.post("/v1/anova", response_model=AnovaResponse, name="anova")

@@ -1,18 +1,15 @@
-"""Request and response of a ``sweep`` job: a sample of the design space x occupants x
-scenarios (:mod:`optim.robust.sweep`), the table returned in the job's result."""
+"""A sweep of the design space x occupants x scenarios (:mod:`optim.robust.sweep`),
+the table returned in the job's result."""
 
 from __future__ import annotations
-
-from typing import Literal
 
 from pydantic import BaseModel, ConfigDict, Field
 
 from optim.robust.sweep import Sampler
+from service.schemas.common import Int
+from service.schemas.robust import RobustProblemIn
 
-from .robust_schemas import RobustProblemIn
-from .schemas import Int, _JobIn
-
-__all__ = ["MAX_SWEEP_ROWS", "SweepJobIn", "SweepRequest", "SweepResponse"]
+__all__ = ["MAX_SWEEP_ROWS", "SweepRequest", "SweepResponse"]
 
 #: Most rows (designs x occupants x scenarios) of a sweep whose table goes into the
 #: job store; larger sweeps belong to ``seatopt sweep`` writing Parquet.
@@ -44,10 +41,3 @@ class SweepResponse(BaseModel):
         description="Columns by name, units in the name (`beam_length_m`, `a8_m_s2`, "
         "`spring_stiffness_n_m`, `theta_deg`); null where the model cannot be built."
     )
-
-
-class SweepJobIn(_JobIn):
-    """A sweep as a job."""
-
-    kind: Literal["sweep"] = Field(description="Operation.")
-    request: SweepRequest = Field(default_factory=SweepRequest, description="The sweep.")

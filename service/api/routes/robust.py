@@ -6,10 +6,10 @@ from __future__ import annotations
 from fastapi import APIRouter, Request
 from fastapi.responses import JSONResponse
 
-from .. import operations as ops
-from ..deps import SettingsDep, run_in_worker
-from ..problems import documented
-from ..robust_schemas import ParetoRequest, ParetoResponse, RobustRequest, RobustResponse
+from service.api.deps import SettingsDep, run_in_worker
+from service.api.problems import documented
+from service.operations import robust as ops
+from service.schemas.robust import ParetoRequest, ParetoResponse, RobustRequest, RobustResponse
 
 __all__ = ["router"]
 

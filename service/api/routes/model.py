@@ -4,10 +4,10 @@ from __future__ import annotations
 
 from fastapi import APIRouter
 
-from .. import operations as ops
-from ..deps import SettingsDep
-from ..problems import documented
-from ..schemas import EvaluateRequest, EvaluateResponse
+from service.api.deps import SettingsDep
+from service.api.problems import documented
+from service.operations import model as ops
+from service.schemas.model import EvaluateRequest, EvaluateResponse
 
 __all__ = ["router"]
 

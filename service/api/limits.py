@@ -11,7 +11,7 @@ from typing import Any
 
 from starlette.types import ASGIApp, Message, Receive, Scope, Send
 
-from .problems import MEDIA_TYPE, TooBusy, problem
+from service.problems import MEDIA_TYPE, TooBusy, problem
 
 __all__ = ["BodyLimit", "HeavyGate", "HeavyGateMiddleware", "HEAVY_PATHS"]
 

@@ -12,7 +12,10 @@ import math
 from pathlib import Path
 from typing import Any
 
-__all__ = ["REQUESTS", "PROBLEM", "load", "inject", "record"]
+from service.operations.doe import DOE_JOB
+from service.operations.registry import JOBS
+
+__all__ = ["REQUESTS", "PROBLEM", "load", "response_example", "inject", "record"]
 
 _FILE = Path(__file__).with_name("examples.json")
 
@@ -29,10 +32,11 @@ _CUSHION = [
     {"name": "beam_length", "low": 0.004, "high": 0.0117, "units": "m"},
     {"name": "wall_thickness", "low": 0.002, "high": 0.003, "units": "m"},
 ]
-_DOE = {"kind": "full-factorial", "factors": _CUSHION, "evaluate": {}}
 
-#: Request body example per operation id.
+#: Request body example per operation id (those of the kinds of job come from the
+#: registry's records).
 REQUESTS: dict[str, dict[str, Any]] = {
+    **{k.route: k.example for k in JOBS.values() if k.route is not None},
     "evaluate": {
         "design": RUN1,
         "grid": {"start_hz": 1.0, "stop_hz": 10.0, "points": 4},
@@ -40,7 +44,6 @@ REQUESTS: dict[str, dict[str, Any]] = {
         "dofs": ["head"],
         "references": ["road"],
     },
-    "doe": _DOE,
     "anova": {
         "order": "linear",
         "coded": True,
@@ -54,24 +57,12 @@ REQUESTS: dict[str, dict[str, Any]] = {
         "factors": [{"name": "a", "levels": [1.0, 2.0]}, {"name": "b", "levels": [10.0, 20.0]}],
         "responses": [[10.0], [9.0], [11.0], [10.5]],
     },
-    "optimise": {
-        "method": "nlp",
-        "starts": 2,
-        "objective": {"kind": "at_frequency", "frequency_hz": 4.0},
-    },
     "comfort": {
         "signal": [round(0.5 * math.sin(2 * math.pi * 4.0 * i / 200), 4) for i in range(400)],
         "sample_rate": 200.0,
         "weighting": "Wk",
     },
-    "simulate": {
-        "input": "road",
-        "road": {"road_class": "C", "speed": 20.0},
-        "duration": 2.0,
-        "sample_rate": 400.0,
-        "decimate": 40,
-    },
-    "create_job": {"kind": "doe", "request": _DOE},
+    "create_job": {"kind": "doe", "request": DOE_JOB.example},
     "transmissibility_figure": {
         "design": RUN1,
         "dofs": ["head", "seat"],
@@ -79,24 +70,6 @@ REQUESTS: dict[str, dict[str, Any]] = {
         "format": "svg",
     },
     "ride_figure": {"duration": 2.0, "format": "png"},
-    "robust": {
-        "free": ["spring_stiffness", "theta_deg"],
-        "population": {"quadrature_points": 2},
-        "scenarios": [{"road_class": "C", "speed": 15.0, "weight": 1.0}],
-        "screening": 32,
-        "basins": 1,
-        "starts": 0,
-    },
-    "pareto": {
-        "free": ["spring_stiffness", "theta_deg"],
-        "population": {"quadrature_points": 2},
-        "scenarios": [{"road_class": "C", "speed": 15.0, "weight": 1.0}],
-        "screening": 32,
-        "basins": 1,
-        "front_points": 2,
-        "pop_size": 8,
-        "generations": 2,
-    },
 }
 
 #: A problem-details example.
@@ -114,9 +87,27 @@ PROBLEM = {
 }
 
 
+#: Key of examples.json holding the results of the kinds of job that have no route.
+_JOB_RESULTS = "job_results"
+
+
+def _recorded() -> dict[str, Any]:
+    return json.loads(_FILE.read_text()) if _FILE.exists() else {}
+
+
 def load() -> dict[str, dict[str, Any]]:
     """Recorded response examples: operation id -> {status: body}."""
-    return json.loads(_FILE.read_text()) if _FILE.exists() else {}
+    return {k: v for k, v in _recorded().items() if k != _JOB_RESULTS}
+
+
+def response_example(kind: str) -> dict[str, Any] | None:
+    """The recorded result of a job of ``kind``: its route's 200 body, or for a kind
+    that runs only as a job, the result recorded by running it; None if not recorded."""
+    job = JOBS[kind]
+    recorded = _recorded()
+    if job.route is not None:
+        return recorded.get(job.route, {}).get("200")
+    return recorded.get(_JOB_RESULTS, {}).get(kind)
 
 
 def inject(spec: dict[str, Any]) -> dict[str, Any]:
@@ -168,7 +159,7 @@ _DETAILS = {
 
 
 def _problem_example(status: int) -> dict[str, Any]:
-    from .problems import problem
+    from service.problems import problem
 
     return problem(status, _KINDS[status], _DETAILS[status])
 
@@ -180,8 +171,9 @@ def record(path: Path = _FILE) -> None:
 
     from fastapi.testclient import TestClient
 
-    from .app import create_app
-    from .config import Settings
+    from service.app import create_app
+    from service.config import Settings
+    from service.operations.registry import run
 
     db = Path(tempfile.mkdtemp()) / "jobs.sqlite3"
     out: dict[str, dict[str, Any]] = {}
@@ -228,6 +220,9 @@ def record(path: Path = _FILE) -> None:
             time.sleep(0.1)
         # 202: the cancel was requested and the worker has not stopped yet
         out["cancel_job"] = {"200": c.delete(f"/v1/jobs/{running}").json(), "202": snapshot}
+    out[_JOB_RESULTS] = {
+        kind: run(kind, job.example) for kind, job in JOBS.items() if job.route is None
+    }
     path.write_text(json.dumps(out, indent=1, sort_keys=True) + "\n")
 
 

@@ -5,10 +5,10 @@ from __future__ import annotations
 from fastapi import APIRouter, Request
 from fastapi.responses import JSONResponse
 
-from .. import operations as ops
-from ..deps import SettingsDep, run_in_worker
-from ..problems import documented
-from ..schemas import OptimiseRequest, OptimiseResponse
+from service.api.deps import SettingsDep, run_in_worker
+from service.api.problems import documented
+from service.operations import optimise as ops
+from service.schemas.optimise import OptimiseRequest, OptimiseResponse
 
 __all__ = ["router"]
 

@@ -9,62 +9,26 @@ from typing import Annotated, Any, cast
 
 from fastapi import APIRouter, Body, Query, Request
 from fastapi.responses import JSONResponse
-from pydantic import Field
 
 import optim
-
-from .. import operations as ops
-from ..deps import SettingsDep, manager
-from ..jobs import FINAL
-from ..problems import NotFound, documented
-from ..robust_schemas import ParetoJobIn, ParetoResponse, RobustJobIn, RobustResponse
-from ..schemas import (
-    DoeJobIn,
-    DoeResponse,
-    JobPage,
-    JobStatus,
-    JobSummary,
-    OptimiseJobIn,
-    OptimiseResponse,
-    Problem,
-    SimulateJobIn,
-    SimulateResponse,
-    StudyJobIn,
-    StudyResponse,
-)
-from ..sweep_schemas import SweepJobIn, SweepResponse
+from service.api.deps import SettingsDep, manager
+from service.api.problems import documented
+from service.jobs import FINAL
+from service.operations.registry import JOB_SCHEMAS, prepare
+from service.problems import NotFound
+from service.schemas.jobs import JobStatus
 
 __all__ = ["router"]
 
 router = APIRouter(tags=["jobs"])
 
 
-class Job(JobSummary):
-    """A job with its request, result and error."""
-
-    request: dict[str, Any] = Field(
-        description="The request as submitted (the operation's body with its defaults filled in)."
-    )
-    result: (
-        OptimiseResponse
-        | StudyResponse
-        | DoeResponse
-        | SimulateResponse
-        | RobustResponse
-        | ParetoResponse
-        | SweepResponse
-        | None
-    ) = Field(description="The operation's response body, once `succeeded` (the schema of `kind`).")
-    error: Problem | None = Field(
-        description="Problem details, once `failed`; field paths start with `request.`."
-    )
-
-
+#: A job with its typed request, result and error (one model per kind, by ``kind``).
+Job = JOB_SCHEMAS.job
 #: A job submission: the kind of operation and its synchronous request body.
-JobCreate = Annotated[
-    OptimiseJobIn | StudyJobIn | DoeJobIn | SimulateJobIn | RobustJobIn | ParetoJobIn | SweepJobIn,
-    Field(discriminator="kind"),
-]
+JobCreate = JOB_SCHEMAS.create
+#: A page of job summaries.
+JobPage = JOB_SCHEMAS.page
 
 
 def _summary(row: sqlite3.Row) -> dict[str, Any]:
@@ -119,19 +83,19 @@ def _get(request: Request, job_id: str) -> sqlite3.Row:
 def create_job(
     body: Annotated[JobCreate, Body()], request: Request, cfg: SettingsDep
 ) -> JSONResponse:
-    """Submit a long operation (`optimise`, `study`, `doe`, `simulate`, `robust`,
-    `pareto`, `sweep`); `request` is the
-    body of the synchronous operation. The job is stored before the 202; follow
-    `Location`. At most SEATOPT_MAX_QUEUED_JOBS queued (429 beyond)."""
+    """Submit a long operation; `request` is the body of the synchronous operation.
+    The job is stored before the 202; follow `Location`. At most
+    SEATOPT_MAX_QUEUED_JOBS queued (429 beyond)."""
     try:
-        ops.check(body.kind, body.request, cfg)
-        total, unit = ops.plan(body.kind, body.request)
+        plan = prepare(body.kind, body.request, cfg)
     except optim.InvalidInputError as exc:
         raise type(exc)(
             str(exc), field=f"request.{exc.field}" if exc.field else "request"
         ) from None
     m = manager(request.app)
-    job_id = m.submit(body.kind, body.request.model_dump(mode="json"), total, unit)
+    job_id = m.submit(
+        body.kind, body.request.model_dump(mode="json"), plan.total, plan.unit, plan=plan.product
+    )
     row = cast(sqlite3.Row, m.store.get(job_id))  # just stored
     return JSONResponse(_job(row), status_code=202, headers={"Location": f"/v1/jobs/{job_id}"})
 

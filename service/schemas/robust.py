@@ -1,19 +1,18 @@
-"""Pydantic models of the robust-design operations (/v1/robust, /v1/pareto), SI units.
+"""Robust design over an occupant population and a road mix, and Pareto fronts.
 
 Each request family converts to the domain in one place (``to_domain``); the
 checks that need the domain (weights summing to one, masses within the
-survey's range) are optim's own, reported as 422 with the field path.
-"""
+survey's range) are optim's own, reported as 422 with the field path."""
 
 from __future__ import annotations
 
 from typing import Annotated, Any, Literal
 
-from pydantic import BaseModel, ConfigDict, Field
+from pydantic import BaseModel, Field
 
 import optim
 from optim.problem.constraints import ConstraintSettings
-from optim.problem.objectives import Objective
+from optim.problem.objectives import Objective, ObjectiveKind
 from optim.robust.nlp import ROBUST_SCREENING
 from optim.robust.population import (
     NHANES_BODY_MASS,
@@ -23,22 +22,25 @@ from optim.robust.population import (
 )
 from optim.robust.problem import RobustProblem, TravelSettings, robust_problem
 from optim.robust.scenarios import DEFAULT_MIX, ScenarioMix
-
-from .schemas import (
-    ConstraintsIn,
+from service.schemas.common import (
+    STRICT,
     DesignIn,
     DesignVariable,
     DofName,
     Int,
     Num,
-    OptimiseResponse,
+    PresetName,
+    ReferenceName,
+    RoadClass,
     Seed,
-    _JobIn,
 )
+from service.schemas.optimise import ConstraintsIn, OptimiseResponse
 
 __all__ = [
-    "RobustJobIn",
-    "ParetoJobIn",
+    "MAX_OCCUPANTS",
+    "MAX_SCENARIOS",
+    "BodyMass",
+    "Weight",
     "PopulationIn",
     "ScenarioIn",
     "TravelIn",
@@ -47,22 +49,30 @@ __all__ = [
     "RobustRequest",
     "ParetoRequest",
     "AssessmentOut",
+    "TaguchiRobustOut",
     "RobustResponse",
+    "FrontOut",
+    "NsgaOut",
     "ParetoResponse",
-    "MAX_OCCUPANTS",
-    "MAX_SCENARIOS",
 ]
 
-_STRICT = ConfigDict(extra="forbid", allow_inf_nan=False)
-
 _LOW = NHANES_BODY_MASS["female"]["p5"]
+
+
 _HIGH = NHANES_BODY_MASS["male"]["p95"]
+
+
 #: Largest population (explicit occupants, or quadrature nodes plus extremes).
 MAX_OCCUPANTS = 20
+
+
 #: Largest scenario mix.
 MAX_SCENARIOS = 12
 
+
 BodyMass = Annotated[float, Field(strict=True, ge=_LOW, le=_HIGH, description="Body mass, kg.")]
+
+
 Weight = Annotated[float, Field(strict=True, ge=0, le=1, description="Weight, >= 0.")]
 
 
@@ -70,7 +80,7 @@ class PopulationIn(BaseModel):
     """The occupants: explicit body masses with weights, or the quadrature of
     the NHANES body-mass law (optim.robust.population)."""
 
-    model_config = _STRICT
+    model_config = STRICT
     body_masses: list[BodyMass] | None = Field(
         None,
         min_length=1,
@@ -135,10 +145,8 @@ class PopulationIn(BaseModel):
 class ScenarioIn(BaseModel):
     """One road at one speed for a daily duration, with its weight."""
 
-    model_config = _STRICT
-    road_class: Literal["A", "B", "C", "D", "E", "F", "G", "H"] = Field(
-        description="ISO 8608 class."
-    )
+    model_config = STRICT
+    road_class: RoadClass = Field(description="ISO 8608 class.")
     speed: Num = Field(ge=0.1, le=60, description="Vehicle speed, m/s.")
     daily_duration_h: Num = Field(8.0, gt=0, le=24, description="Daily exposure, h.")
     weight: Weight
@@ -147,7 +155,7 @@ class ScenarioIn(BaseModel):
 class TravelIn(BaseModel):
     """Dynamic travel limits (optim.robust.problem.TravelSettings)."""
 
-    model_config = _STRICT
+    model_config = STRICT
     suspension_stroke: Num = Field(
         0.03,
         gt=0,
@@ -163,14 +171,14 @@ class TravelIn(BaseModel):
 class RobustObjectiveIn(BaseModel):
     """The objective kind per occupant and scenario (roads come from the mix)."""
 
-    model_config = _STRICT
-    kind: Literal["at_frequency", "band_peak", "weighted_rms", "vdv", "a8"] = Field(
+    model_config = STRICT
+    kind: ObjectiveKind = Field(
         "a8", description="A(8) (m/s^2) by default; any objective kind of /v1/optimise."
     )
     frequency_hz: Num = Field(4.0, gt=0, le=1000, description="Frequency, Hz.")
     band_hz: tuple[Num, Num] = Field((0.5, 20.0), description="Band, Hz.")
     dof: DofName = Field("head", description="Degree of freedom.")
-    reference: Literal["road", "floor"] = Field("road", description="Reference motion.")
+    reference: ReferenceName = Field("road", description="Reference motion.")
     grid_points: Int = Field(200, ge=10, le=2000, description="Grid points.")
     weighting: Literal["Wk", "Wd", "Wb"] = Field("Wk", description="ISO 2631-1 weighting.")
 
@@ -178,10 +186,8 @@ class RobustObjectiveIn(BaseModel):
 class RobustProblemIn(BaseModel):
     """A robust design problem: population x scenario mix, travel limits."""
 
-    model_config = _STRICT
-    preset: Literal["literature", "study-calibrated"] = Field(
-        "study-calibrated", description="Preset: the nominal occupant."
-    )
+    model_config = STRICT
+    preset: PresetName = Field("study-calibrated", description="Preset: the nominal occupant.")
     objective: RobustObjectiveIn = Field(
         default_factory=RobustObjectiveIn, description="Objective."
     )
@@ -371,21 +377,3 @@ class ParetoResponse(BaseModel):
     reference: list[float] = Field(description="Hypervolume reference point.")
     dominance_tolerance: float = Field(description="Relative tolerance of the check.")
     violations: list[dict] = Field(description="NSGA-II points beating an NLP optimum.")
-
-
-class RobustJobIn(_JobIn):
-    """A POST /v1/robust body as a job."""
-
-    kind: Literal["robust"] = Field(description="Operation.")
-    request: RobustRequest = Field(
-        default_factory=RobustRequest, description="The body of POST /v1/robust."
-    )
-
-
-class ParetoJobIn(_JobIn):
-    """A POST /v1/pareto body as a job."""
-
-    kind: Literal["pareto"] = Field(description="Operation.")
-    request: ParetoRequest = Field(
-        default_factory=ParetoRequest, description="The body of POST /v1/pareto."
-    )

@@ -8,10 +8,11 @@ from typing import Annotated, Any
 from fastapi import APIRouter, Query, Request
 from fastapi.responses import Response
 
-from .. import operations as ops
-from ..deps import SettingsDep, manager
-from ..problems import Conflict, NotFound, documented
-from ..schemas import FigureFormat, RideFigureRequest, TransmissibilityFigureRequest
+from service.api.deps import SettingsDep, manager
+from service.api.problems import documented
+from service.operations import comfort, figures
+from service.problems import Conflict, NotFound
+from service.schemas.figures import FigureFormat, RideFigureRequest, TransmissibilityFigureRequest
 
 __all__ = ["router"]
 
@@ -42,7 +43,7 @@ def _image(data: bytes, fmt: str) -> Response:
 def transmissibility_figure(req: TransmissibilityFigureRequest, request: Request) -> Response:
     """|Z_i/Z_ref| in dB of the chosen DOFs against road or floor, peaks marked (the
     figure of `seatopt evaluate --plot`). A heavy request."""
-    return _image(ops.transmissibility_figure(req), req.format)
+    return _image(figures.transmissibility_figure(req), req.format)
 
 
 @router.post(
@@ -54,8 +55,8 @@ def transmissibility_figure(req: TransmissibilityFigureRequest, request: Request
 def ride_figure(req: RideFigureRequest, request: Request, cfg: SettingsDep) -> Response:
     """The comfort time history of a simulation: head acceleration and its 1 s running
     r.m.s. (Wk), the figure of `seatopt simulate --plot`. A heavy request."""
-    ops.check_simulate(req, cfg)
-    return _image(ops.ride_figure(req), req.format)
+    comfort.check_simulate(req, cfg)
+    return _image(figures.ride_figure(req), req.format)
 
 
 @router.get(
@@ -79,4 +80,4 @@ def study_figure(
             f"job {job_id} is a {row['status']} {row['kind']} job; a figure needs "
             "a succeeded study job"
         )
-    return _image(ops.study_figure(json.loads(row["result"]), format), format)
+    return _image(figures.study_figure(json.loads(row["result"]), format), format)

@@ -7,10 +7,9 @@ import platform
 from fastapi import APIRouter
 
 import optim
-
-from ..schemas import (
+from service.schemas.common import DesignIn
+from service.schemas.meta import (
     ConstraintDefOut,
-    DesignIn,
     DesignSpaceOut,
     DesignVariableOut,
     Health,

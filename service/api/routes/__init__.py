@@ -1,6 +1,6 @@
 """One router per resource; each route is a thin call into :mod:`service.operations`."""
 
-from . import comfort, doe, figures, jobs, meta, model, optimise, robust
+from service.api.routes import comfort, doe, figures, jobs, meta, model, optimise, robust
 
 __all__ = ["ROUTERS"]
 

@@ -10,11 +10,12 @@ from typing import Annotated, Any
 from fastapi import Depends, Request
 from fastapi.responses import JSONResponse
 
-from .config import Settings
-from .executor import ProcessExecutor, Worker
-from .jobs import JobManager
-from .limits import HeavyGate
-from .problems import problem, problem_response
+from service.api.limits import HeavyGate
+from service.api.problems import problem_response
+from service.config import Settings
+from service.executor import ProcessExecutor, Worker
+from service.jobs import JobManager
+from service.problems import problem
 
 __all__ = ["SettingsDep", "settings", "gate", "manager", "run_in_worker"]
 
@@ -42,10 +43,10 @@ def manager(app) -> JobManager:
             s: Settings = app.state.settings
             executor = app.state.executor
             if s.dask_scheduler:
-                from .dask_executor import DaskExecutor
+                from service.dask_executor import DaskExecutor
 
                 executor = DaskExecutor(s.dask_scheduler, grace=s.cancel_grace_seconds)
-            from .pg_store import open_store
+            from service.pg_store import open_store
 
             m = JobManager(
                 open_store(s.job_db),
