@@ -57,7 +57,9 @@ def spec():
 
 def test_the_paths_and_operation_ids_of_0_1_0_are_all_served(spec):
     served = {
-        (m.upper(), p, op["operationId"]) for p, item in spec["paths"].items() for m, op in item.items()
+        (m.upper(), p, op["operationId"])
+        for p, item in spec["paths"].items()
+        for m, op in item.items()
     }
     assert OPERATIONS_0_1_0 <= served
 
@@ -91,7 +93,12 @@ def test_every_kind_has_examples_a_cli_kind_and_spec_components(kind, spec):
     assert args.kind == kind
     # the spec has its submission and job components, under POST /v1/jobs and GET /v1/jobs/{id}
     components = spec["components"]["schemas"]
-    for name in (f"{job.title}JobIn", f"{job.title}Job", job.request.__name__, job.response.__name__):
+    for name in (
+        f"{job.title}JobIn",
+        f"{job.title}Job",
+        job.request.__name__,
+        job.response.__name__,
+    ):
         assert name in components, name
     posted = spec["paths"]["/v1/jobs"]["post"]["requestBody"]["content"]["application/json"]
     assert f"#/components/schemas/{job.title}JobIn" in json.dumps(posted["schema"])

@@ -32,6 +32,7 @@ from service.schemas.comfort import (
 )
 
 __all__ = [
+    "ride_out",
     "SIMULATE_JOB",
     "prepare_simulate",
     "check_comfort",
@@ -47,7 +48,8 @@ def _hours(h: float) -> float | None:
     return None if not np.isfinite(h) else float(h)
 
 
-def _ride(r: RideComfort) -> ComfortOut:
+def ride_out(r: RideComfort) -> ComfortOut:
+    """The comfort of a design on a road (frequency domain) as a response model."""
     return ComfortOut(
         weighting=r.weighting,
         aw=r.aw,
@@ -235,7 +237,7 @@ def simulate(
             t, z, acc = sim.time, sim.road.height[sim.start :], sim.head_acceleration
             metrics = sim.metrics
             check_stop(should_stop, "the ride simulation was cancelled")
-            psd = _ride(
+            psd = ride_out(
                 ride_comfort(
                     params,
                     req.road.road_class,

@@ -10,7 +10,7 @@ import optim
 from optim.comfort.ride import ride_comfort
 from optim.physics.response import Reference
 from service.config import Settings
-from service.operations.comfort import _ride
+from service.operations.comfort import ride_out
 from service.operations.inputs import field_paths, resolve
 from service.schemas.model import (
     CurveOut,
@@ -107,7 +107,7 @@ def evaluate(req: EvaluateRequest, cfg: Settings) -> EvaluateResponse:
     fr = ev.response
     comfort_out = None
     if req.road is not None:
-        comfort_out = _ride(ride_comfort(params, req.road.road_class, req.road.speed))
+        comfort_out = ride_out(ride_comfort(params, req.road.road_class, req.road.speed))
     return EvaluateResponse(
         preset=None if req.parameters else req.preset,
         parameters=params.as_dict(),

@@ -17,7 +17,7 @@ from service.schemas.common import (
     ReferenceName,
     RequestModel,
 )
-from service.schemas.model import _HEAD
+from service.schemas.model import HEAD_ONLY
 
 __all__ = ["FigureFormat", "TransmissibilityFigureRequest", "RideFigureRequest"]
 
@@ -38,7 +38,10 @@ class TransmissibilityFigureRequest(RequestModel):
         None, description="Explicit 7-DOF parameters (exclusive with `design`)."
     )
     dofs: list[DofName] = Field(
-        default_factory=lambda: list(_HEAD), min_length=1, max_length=7, description="DOFs drawn."
+        default_factory=lambda: list(HEAD_ONLY),
+        min_length=1,
+        max_length=7,
+        description="DOFs drawn.",
     )
     reference: ReferenceName = Field("road", description="Z_i/Z0 (road) or Z_i/Z6 (vehicle floor).")
     band_hz: tuple[Hz, Hz] = Field((0.1, 30.0), description="Frequency axis (low, high), Hz.")

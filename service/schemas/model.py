@@ -30,7 +30,8 @@ _BOTH_REFERENCES: tuple[ReferenceName, ...] = ("road", "floor")
 _ALL_OUTPUTS: tuple[OutputName, ...] = ("transmissibility", "peaks", "modes", "matrices")
 
 
-_HEAD: tuple[DofName, ...] = ("head",)
+#: The default DOFs of a figure or a peak: the head.
+HEAD_ONLY: tuple[DofName, ...] = ("head",)
 
 
 class EvaluateRequest(RequestModel):
