@@ -63,20 +63,6 @@ VARIANTS: dict[str, tuple[dict[str, Any], dict[str, Any]]] = {
 SLOW = {"exact+expand+jit": ({"expand": True} | JIT, {"hessian_approximation": "exact"})}
 
 
-class _Casadi:
-    """The casadi module with extra options added to every ``nlpsol``."""
-
-    def __init__(self, extra: dict[str, Any]) -> None:
-        self._extra = extra
-
-    def __getattr__(self, name: str) -> Any:
-        return getattr(casadi, name)
-
-    def nlpsol(self, name: str, solver: str, problem: dict, opts: dict) -> Any:
-        # record_time: CasADi's own wall time of each solve, in its stats
-        return casadi.nlpsol(name, solver, problem, {**opts, "record_time": True, **self._extra})
-
-
 class _Timed:
     """An ``nlpsol`` function that adds up the wall time CasADi reports."""
 
@@ -104,10 +90,10 @@ class OptionsNLP(DesignNLP):
         self._casadi_options = casadi_options
         super().__init__(problem, ipopt_options)
 
-    def _build(self) -> None:
-        self.ca = _Casadi(self._casadi_options)
-        super()._build()
-        self._solver = _Timed(self._solver)
+    def nlpsol(self, name: str, nlp: dict[str, Any], options: dict[str, Any]) -> Any:
+        # record_time: CasADi's own wall time of each solve, in its stats
+        extra = {"record_time": True, **self._casadi_options}
+        return _Timed(casadi.nlpsol(name, "ipopt", nlp, {**options, **extra}))
 
 
 def main(starts: int = 8, repeat: int = 3, names: list[str] | None = None) -> None:
@@ -149,12 +135,12 @@ def _run(
     t_build = time.perf_counter() - t0
     times, inner, funcs = [], [], []
     for _ in range(repeat):
-        nlp._solver.seconds = nlp._solver.functions = 0.0
+        nlp.solver.seconds = nlp.solver.functions = 0.0
         t0 = time.perf_counter()
         res = nlp.solve(starts=starts, seed=0)
         times.append(time.perf_counter() - t0)
-        inner.append(nlp._solver.seconds)
-        funcs.append(nlp._solver.functions)
+        inner.append(nlp.solver.seconds)
+        funcs.append(nlp.solver.functions)
     t_solve = min(times)
     base = base or (t_solve, res.objective)
     rel = (res.objective - base[1]) / base[1] if res.objective is not None else float("nan")

@@ -2,7 +2,8 @@
 
 Component and constraint formulas take a ``xp`` namespace so the same code
 evaluates numbers (:data:`NUMPY`, the default) or builds CasADi expressions
-(the namespace :mod:`optim.solvers.nlp` passes; CasADi is imported only there).
+(:func:`optim.solvers.multistart.casadi_namespace`; CasADi is imported only in
+:mod:`optim.solvers.multistart`).
 """
 
 from __future__ import annotations

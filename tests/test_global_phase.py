@@ -47,7 +47,7 @@ def test_casadi_and_numpy_physics_agree_to_1e12(preset):
     h = 1e-30
     for _ in range(5):
         u = rng.uniform(0.05, 0.95, 7)
-        alpha = nlp._start_alpha(u)
+        alpha = nlp.start_alpha(u)
         val, gu, ga = nlp.gradient(u, alpha)
         ref = float(np.real(_numpy_mag2(pb, u, alpha, 4.0)))
         assert val == pytest.approx(ref, rel=1e-12)

@@ -30,7 +30,7 @@ def test_gradients_match_finite_differences():
     rng = np.random.default_rng(4)
     for _ in range(3):
         u = rng.uniform(0.2, 0.8, 7)
-        alpha = nlp._start_alpha(u)
+        alpha = nlp.start_alpha(u)
         _, gu, ga = nlp.gradient(u, alpha)
         for i in range(7):
             h = 1e-6

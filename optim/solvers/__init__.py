@@ -2,7 +2,8 @@
 
 Modules
 -------
-- ``nlp``: the physical design as a CasADi NLP on IPOPT, with the shared multistart core
+- ``multistart``: the IPOPT multistart core shared by the design NLP and the robust NLP
+- ``nlp``: the physical design as a CasADi NLP on IPOPT
 - ``qp``: the response-surface quadratic as a QP (cvxpy + Clarabel)
 - ``ga``: the genetic-algorithm baseline (pymoo)
 - ``baseline``: reference solvers used to check the others
