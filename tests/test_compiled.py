@@ -1,6 +1,6 @@
 """The compiled frequency response against the numpy recursion, and its fallback.
 
-References: the numpy tree recursion (:func:`optim.physics.response._ratios_numpy`, the
+References: the numpy tree recursion (:func:`optim.physics.response.ratios_numpy`, the
 same :mod:`optim.physics.tree` code the NLP differentiates) and the dense complex
 solve (:func:`optim.frequency_response_direct`). The fallback is checked in
 fresh interpreters, since it is decided once per process.
@@ -55,7 +55,7 @@ designs = st.builds(
 
 def _numpy(batch, f):
     """The numpy tree recursion, the reference."""
-    return response._ratios_numpy(response._parameter_matrix(batch), f, batch[0].coupling)
+    return response.ratios_numpy(response.parameter_matrix(batch), f, batch[0].coupling)
 
 
 def _relative(a, b):
@@ -75,7 +75,7 @@ def test_parameter_order_is_the_models():
 def test_compiled_equals_numpy_recursion(batch, freqs, coupling):
     batch = [p.replace(coupling=coupling) for p in batch]
     f = np.array(freqs)
-    road = compiled.ratios(response._parameter_matrix(batch), 2 * np.pi * f, coupling)
+    road = compiled.ratios(response.parameter_matrix(batch), 2 * np.pi * f, coupling)
     assert road is not None and road.shape == (len(batch), 7, f.size)
     assert _relative(road, _numpy(batch, f)) <= 1e-12
     # the floor reference of the public result, against numpy's
@@ -128,7 +128,7 @@ def test_one_floor_ratio_equals_the_floor_row():
 
 def test_absurd_frequencies_go_to_numpy():
     # the kernel's unscaled division could overflow above 1e70 rad/s
-    P = response._parameter_matrix([BASE])
+    P = response.parameter_matrix([BASE])
     assert compiled.ratios(P, np.array([1.0, 1e69]), "series") is not None
     assert compiled.ratios(P, np.array([1.0, 1e71]), "series") is None
     fr = frequency_response(BASE, [1.0, 1e71 / (2 * np.pi)])
@@ -138,7 +138,7 @@ def test_absurd_frequencies_go_to_numpy():
 
 def test_serial_and_parallel_kernels_agree_bit_for_bit():
     rng = np.random.default_rng(5)
-    P = response._parameter_matrix(
+    P = response.parameter_matrix(
         [_design(10.0 ** rng.uniform(-1, 1, 23), None, "series") for _ in range(7)]
     )
     w = 2 * np.pi * np.geomspace(0.1, 50.0, 3 * kernel.BLOCK + 1)

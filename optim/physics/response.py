@@ -38,6 +38,8 @@ __all__ = [
     "frequency_grid",
     "frequency_response",
     "frequency_response_direct",
+    "parameter_matrix",
+    "ratios_numpy",
     "response_arrays",
     "transmissibility",
     "find_peaks",
@@ -189,14 +191,38 @@ _NAMES = SystemParameters.numeric_fields()
 _PARAMETER_ROWS = operator.attrgetter(*_NAMES)
 
 
-def _parameter_matrix(batch: list[SystemParameters]) -> np.ndarray:
-    """The 23 numeric parameters of each design, shape (B, 23), declaration order."""
+def parameter_matrix(batch: list[SystemParameters]) -> np.ndarray:
+    """The numeric parameters of each design as the rows of a matrix.
+
+    Parameters
+    ----------
+    batch : list of SystemParameters
+
+    Returns
+    -------
+    ndarray, shape (B, 23)
+        The 23 fields of :meth:`SystemParameters.numeric_fields`, in declaration
+        order, SI units; the input of :func:`ratios_numpy` and of
+        :func:`optim.physics.compiled.ratios`.
+    """
     return np.array([_PARAMETER_ROWS(p) for p in batch], dtype=float)
 
 
-def _ratios_numpy(M: np.ndarray, f: np.ndarray, coupling: str) -> np.ndarray:
-    """Road ratios Z_i/Z0, shape (B, 7, F), of parameter rows ``M`` (B, 23)
-    by the tree recursion in numpy."""
+def ratios_numpy(M: np.ndarray, f: np.ndarray, coupling: str) -> np.ndarray:
+    """Road ratios ``Z_i / Z0`` of parameter rows by the tree recursion in numpy
+    (the reference the compiled kernel is checked against).
+
+    Parameters
+    ----------
+    M : ndarray, shape (B, 23)
+        Parameter rows (:func:`parameter_matrix`).
+    f : ndarray, shape (F,), Hz
+    coupling : {"series", "parallel"}
+
+    Returns
+    -------
+    ndarray, complex, shape (B, 7, F)
+    """
     w = 2.0 * np.pi * f[None, :]
     P = dict(zip(_NAMES, M.T[:, :, None], strict=True))
     z = ratios(P, w, coupling, lambda re, im: re + 1j * im)
@@ -206,7 +232,7 @@ def _ratios_numpy(M: np.ndarray, f: np.ndarray, coupling: str) -> np.ndarray:
 def _ratios_of(M: np.ndarray, f: np.ndarray, coupling: str) -> np.ndarray:
     """Road ratios of parameter rows, compiled when available, else numpy."""
     road = compiled.ratios(M, 2.0 * np.pi * f, coupling)
-    return road if road is not None else _ratios_numpy(M, f, coupling)
+    return road if road is not None else ratios_numpy(M, f, coupling)
 
 
 def response_arrays(
@@ -249,7 +275,7 @@ def response_arrays(
 
 def _ratios(batch: list[SystemParameters], f: np.ndarray) -> np.ndarray:
     """Road ratios of a batch, compiled when available, else numpy."""
-    return _ratios_of(_parameter_matrix(batch), f, batch[0].coupling)
+    return _ratios_of(parameter_matrix(batch), f, batch[0].coupling)
 
 
 def frequency_response(
