@@ -12,7 +12,7 @@ __all__ = ["add_sweep_command"]
 
 
 def _sweep(args: argparse.Namespace) -> int:
-    from .robust_cli import _bar, _problem
+    from .robust import _bar, _problem
 
     rp = _problem(args)
     U = sample_design(len(rp.free), args.sampler, args.designs, seed=args.seed, levels=args.levels)
@@ -20,7 +20,7 @@ def _sweep(args: argparse.Namespace) -> int:
     if args.scheduler:
         import sys
 
-        from .dask_executor import connect
+        from ..dask_executor import connect
 
         try:
             client = connect(args.scheduler)
@@ -58,7 +58,7 @@ def _sweep(args: argparse.Namespace) -> int:
 
 def add_sweep_command(sub: argparse._SubParsersAction) -> None:
     """Add ``sweep`` to the ``seatopt`` subcommands."""
-    from .robust_cli import _common
+    from .robust import _common
 
     sw = sub.add_parser(
         "sweep",

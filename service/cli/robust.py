@@ -61,7 +61,7 @@ def _problem(args: argparse.Namespace):
 
 
 def _bar(title: str, total: int):
-    from .cli import _progress
+    from .main import _progress
 
     return _progress(title, total)
 

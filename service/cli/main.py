@@ -214,8 +214,8 @@ def _simulate(args: argparse.Namespace) -> int:
 def _serve(args: argparse.Namespace) -> int:
     import uvicorn
 
-    from .app import create_app
-    from .config import SettingsError, load_settings
+    from ..app import create_app
+    from ..config import SettingsError, load_settings
 
     overrides = {}
     if args.dask_scheduler:
@@ -232,7 +232,7 @@ def _serve(args: argparse.Namespace) -> int:
 
 
 def _openapi(args: argparse.Namespace) -> int:
-    from .app import create_app
+    from ..app import create_app
 
     text = json.dumps(create_app().openapi(), indent=2, sort_keys=True) + "\n"
     if args.output:
@@ -562,10 +562,10 @@ def build_parser() -> argparse.ArgumentParser:
     oa = sub.add_parser("openapi", help="print or write the OpenAPI spec")
     oa.add_argument("--output", default=None)
     oa.set_defaults(func=_openapi)
-    from .robust_cli import add_robust_commands
+    from .robust import add_robust_commands
 
     add_robust_commands(sub)
-    from .sweep_cli import add_sweep_command
+    from .sweep import add_sweep_command
 
     add_sweep_command(sub)
     return ap
@@ -579,7 +579,3 @@ def main(argv: list[str] | None = None) -> int:
     except optim.InvalidInputError as exc:
         print(f"seatopt: error: {exc}", file=sys.stderr)
         return 2
-
-
-if __name__ == "__main__":  # pragma: no cover
-    raise SystemExit(main())

@@ -1,0 +1,11 @@
+"""The ``seatopt`` command line (console script ``service.cli.main:main``).
+
+Shared helpers are in :mod:`service.cli.common`; each command group has its own
+module (``model``, ``optimise``, ``study``, ``robust``, ``sweep``, ``serve``,
+``jobs``); :mod:`service.cli.main` builds the parser from them. This face
+re-exports :func:`main` and :func:`build_parser` (``from service.cli import main``).
+"""
+
+from .main import build_parser, main
+
+__all__ = ["build_parser", "main"]
