@@ -28,14 +28,15 @@ from optim.doe import experiments as exp
 from optim.doe.designs import DesignSpace, Factor, assign_levels
 from optim.doe.rsm import ResponseSurface, sequential_model_ss
 from optim.doe.taguchi import analyse
+from optim.jsonable import jsonable
 from optim.physics.response import Reference
 from optim.physics.timedomain import half_sine_bump
 from optim.physics.timedomain import simulate as simulate_time
 from optim.problem.constraints import ConstraintSettings
 from optim.problem.design_problem import DesignProblem
 from optim.problem.objectives import Objective
-from optim.solvers.dispatch import _jsonable, result_dict
 from optim.solvers.dispatch import optimise as run_optimise
+from optim.solvers.dispatch import result_dict
 
 from .config import Settings
 from .robust_schemas import ParetoRequest, ParetoResponse, RobustRequest, RobustResponse
@@ -1015,7 +1016,7 @@ def robust(
     )
     if progress:
         progress(1)
-    return RobustResponse(**_jsonable(c.as_dict()))
+    return RobustResponse(**jsonable(c.as_dict()))
 
 
 def pareto(
@@ -1038,7 +1039,7 @@ def pareto(
     )
     if progress:
         progress(1)
-    return ParetoResponse(**_jsonable(c.as_dict()))
+    return ParetoResponse(**jsonable(c.as_dict()))
 
 
 # -- sweeps -----------------------------------------------------------------------------

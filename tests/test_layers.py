@@ -24,7 +24,7 @@ OPTIM = ROOT / "optim"
 
 #: Each group of optim on a layer; a group imports only from lower ones.
 PACKAGE_LAYERS: dict[str, int] = {
-    "ground": 0,  # errors, numerics, validation
+    "ground": 0,  # errors, jsonable, numerics, validation
     "physics": 1,
     "doe core": 2,
     "comfort": 3,
@@ -38,6 +38,7 @@ PACKAGE_LAYERS: dict[str, int] = {
 #: Each module of optim on a layer; inside its package a module imports only lower ones.
 MODULE_LAYERS: dict[str, int] = {
     "errors": 0,
+    "jsonable": 0,
     "numerics": 0,
     "validation": 1,
     "physics.kernel": 0,

@@ -34,6 +34,7 @@ import numpy as np
 from optim.doe.designs import DesignSpace, Factor, assign_levels
 from optim.doe.experiments import build_design, rsm_on_model, taguchi_on_model
 from optim.errors import InvalidInputError
+from optim.jsonable import jsonable
 from optim.problem.constraints import DEFAULT_BOUNDS, STUDY_REGION, ConstraintRow
 from optim.problem.design_problem import DesignProblem
 from optim.problem.result import SolveResult
@@ -293,24 +294,9 @@ def _taguchi(problem: DesignProblem, region: dict[str, tuple[float, float]]) -> 
     )
 
 
-def _jsonable(v: Any) -> Any:
-    """Numbers and containers as plain JSON values (NaN/inf -> None)."""
-    if isinstance(v, dict):
-        return {str(k): _jsonable(x) for k, x in v.items()}
-    if isinstance(v, (list, tuple)):
-        return [_jsonable(x) for x in v]
-    if isinstance(v, (np.floating, float)):
-        return float(v) if np.isfinite(v) else None
-    if isinstance(v, np.integer):
-        return int(v)
-    if isinstance(v, np.ndarray):
-        return _jsonable(v.tolist())
-    return v
-
-
 def result_dict(res: SolveResult) -> dict[str, Any]:
     """A SolveResult as a JSON-ready dict."""
-    return _jsonable(
+    return jsonable(
         {
             "method": res.method,
             "status": res.status,

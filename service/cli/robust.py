@@ -7,6 +7,7 @@ import json
 from pathlib import Path
 
 import optim
+from optim.jsonable import jsonable
 from optim.problem.constraints import ConstraintSettings
 from optim.problem.objectives import OBJECTIVE_KINDS, Objective
 from optim.robust.nlp import ROBUST_SCREENING
@@ -90,7 +91,7 @@ def _robust(args: argparse.Namespace) -> int:
 
         print(f"plot: {plot_robust_comparison(c, args.plot)}")
     if args.json:
-        Path(args.json).write_text(json.dumps(_clean(c.as_dict()), indent=2) + "\n")
+        Path(args.json).write_text(json.dumps(jsonable(c.as_dict()), indent=2) + "\n")
         print(f"json: {args.json}")
     return 0 if c.robust.success else 1
 
@@ -125,15 +126,9 @@ def _pareto(args: argparse.Namespace) -> int:
         )
         print(f"plot: {out}")
     if args.json:
-        Path(args.json).write_text(json.dumps(_clean(c.as_dict()), indent=2) + "\n")
+        Path(args.json).write_text(json.dumps(jsonable(c.as_dict()), indent=2) + "\n")
         print(f"json: {args.json}")
     return 0 if not c.violations else 1
-
-
-def _clean(v):
-    from optim.solvers.dispatch import _jsonable
-
-    return _jsonable(v)
 
 
 def _common(p: argparse.ArgumentParser) -> None:
