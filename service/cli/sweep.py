@@ -8,13 +8,13 @@ import json
 
 from optim.robust.sweep import SAMPLERS, sample_design, sweep
 
-__all__ = ["add_sweep_command"]
+from .common import Subparsers, add_robust_arguments, progress_bar, robust_problem_from_args
+
+__all__ = ["add_sweep"]
 
 
 def _sweep(args: argparse.Namespace) -> int:
-    from .robust import _bar, _problem
-
-    rp = _problem(args)
+    rp = robust_problem_from_args(args)
     U = sample_design(len(rp.free), args.sampler, args.designs, seed=args.seed, levels=args.levels)
     client = None
     if args.scheduler:
@@ -29,7 +29,7 @@ def _sweep(args: argparse.Namespace) -> int:
             return 2
     try:
         total = -(-len(U) // args.chunk_size)
-        with _bar("sweep", total) as tick:
+        with progress_bar("sweep", total) as tick:
             res = sweep(
                 rp,
                 U,
@@ -56,16 +56,14 @@ def _sweep(args: argparse.Namespace) -> int:
     return 0
 
 
-def add_sweep_command(sub: argparse._SubParsersAction) -> None:
+def add_sweep(sub: Subparsers) -> None:
     """Add ``sweep`` to the ``seatopt`` subcommands."""
-    from .robust import _common
-
     sw = sub.add_parser(
         "sweep",
         help="evaluate a sample of the design space x occupants x scenarios to Parquet "
         "(locally or on a Dask cluster)",
     )
-    _common(sw)
+    add_robust_arguments(sw)
     sw.add_argument("--sampler", default="lhs", choices=SAMPLERS)
     sw.add_argument("--designs", type=int, default=1024, help="runs of lhs and sobol")
     sw.add_argument("--levels", type=int, default=3, help="levels of factorial (2 or 3)")
