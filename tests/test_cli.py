@@ -99,3 +99,18 @@ def test_calibrate_prints_the_fit_to_commit(monkeypatch, capsys):
     assert main(["calibrate", "--starts", "1"]) == 0
     out = capsys.readouterr().out
     assert "STUDY_CALIBRATED_FIT = {" in out and repr(STUDY_CALIBRATED_FIT["k6"]) in out
+
+
+def test_jobs_submit_offers_every_job_kind_of_the_service(capsys):
+    import pytest
+
+    from service.cli.main import build_parser
+    from service.operations import JOB_KINDS
+
+    parser = build_parser()
+    assert {"robust", "pareto", "sweep"} <= set(JOB_KINDS)
+    for kind in JOB_KINDS:
+        assert parser.parse_args(["jobs", "submit", kind]).kind == kind
+    with pytest.raises(SystemExit):
+        parser.parse_args(["jobs", "submit", "no-such-kind"])
+    assert "invalid choice: 'no-such-kind'" in capsys.readouterr().err

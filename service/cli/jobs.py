@@ -9,6 +9,7 @@ import os
 import sys
 from pathlib import Path
 
+from ..operations import JOB_KINDS
 from .common import Subparsers, progress_bar
 
 __all__ = ["add_jobs"]
@@ -136,7 +137,7 @@ def add_jobs(sub: Subparsers) -> None:
     )
     jsub = jb.add_subparsers(dest="action", required=True)
     js = jsub.add_parser("submit", help="submit a job")
-    js.add_argument("kind", choices=("optimise", "study", "doe", "simulate"))
+    js.add_argument("kind", choices=JOB_KINDS)
     js.add_argument(
         "request",
         nargs="?",
