@@ -1,6 +1,6 @@
 """seatopt robust and seatopt pareto on small problems."""
 
-from service.cli import main
+from service.cli.main import main
 
 
 def test_robust_and_pareto_commands(tmp_path, capsys):

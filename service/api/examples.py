@@ -1,8 +1,9 @@
 """Examples of every request and response of the API, shown in the OpenAPI spec.
 
-Request examples are written here; response examples are what the app answered
-to them, recorded in ``examples.json`` by ``python -m service.examples`` (a test
-posts every request example to the app and validates both against the schemas).
+Request examples are written here (those of the kinds of job in their registry
+records); response examples are what the app answered to them, recorded in
+``examples.json`` by ``seatopt openapi --record-examples`` (a test posts every
+request example to the app and validates both against the schemas).
 """
 
 from __future__ import annotations
@@ -15,9 +16,10 @@ from typing import Any
 from service.operations.doe import DOE_JOB
 from service.operations.registry import JOBS
 
-__all__ = ["REQUESTS", "PROBLEM", "load", "response_example", "inject", "record"]
+__all__ = ["REQUESTS", "PROBLEM", "FILE", "JOB_RESULTS", "load", "response_example", "inject"]
 
-_FILE = Path(__file__).with_name("examples.json")
+#: The recorded response examples (written by ``seatopt openapi --record-examples``).
+FILE = Path(__file__).with_name("examples.json")
 
 RUN1 = {
     "beam_length": 0.004,
@@ -88,16 +90,16 @@ PROBLEM = {
 
 
 #: Key of examples.json holding the results of the kinds of job that have no route.
-_JOB_RESULTS = "job_results"
+JOB_RESULTS = "job_results"
 
 
 def _recorded() -> dict[str, Any]:
-    return json.loads(_FILE.read_text()) if _FILE.exists() else {}
+    return json.loads(FILE.read_text()) if FILE.exists() else {}
 
 
 def load() -> dict[str, dict[str, Any]]:
     """Recorded response examples: operation id -> {status: body}."""
-    return {k: v for k, v in _recorded().items() if k != _JOB_RESULTS}
+    return {k: v for k, v in _recorded().items() if k != JOB_RESULTS}
 
 
 def response_example(kind: str) -> dict[str, Any] | None:
@@ -107,7 +109,7 @@ def response_example(kind: str) -> dict[str, Any] | None:
     recorded = _recorded()
     if job.route is not None:
         return recorded.get(job.route, {}).get("200")
-    return recorded.get(_JOB_RESULTS, {}).get(kind)
+    return recorded.get(JOB_RESULTS, {}).get(kind)
 
 
 def inject(spec: dict[str, Any]) -> dict[str, Any]:
@@ -162,69 +164,3 @@ def _problem_example(status: int) -> dict[str, Any]:
     from service.problems import problem
 
     return problem(status, _KINDS[status], _DETAILS[status])
-
-
-def record(path: Path = _FILE) -> None:
-    """Run every request example through the app and record its responses."""
-    import tempfile
-    import time
-
-    from fastapi.testclient import TestClient
-
-    from service.app import create_app
-    from service.config import Settings
-    from service.operations.registry import run
-
-    db = Path(tempfile.mkdtemp()) / "jobs.sqlite3"
-    out: dict[str, dict[str, Any]] = {}
-    with TestClient(create_app(Settings(job_db=str(db), workers=1))) as c:
-        for oid, url in (
-            ("evaluate", "/v1/evaluate"),
-            ("doe", "/v1/doe"),
-            ("anova", "/v1/anova"),
-            ("taguchi", "/v1/taguchi"),
-            ("optimise", "/v1/optimise"),
-            ("comfort", "/v1/comfort"),
-            ("simulate", "/v1/simulate"),
-            ("robust", "/v1/robust"),
-            ("pareto", "/v1/pareto"),
-        ):
-            r = c.post(url, json=REQUESTS[oid])
-            assert r.status_code == 200, (oid, r.text)
-            out[oid] = {"200": r.json()}
-        for oid, url in (
-            ("health", "/health"),
-            ("version", "/v1/version"),
-            ("list_presets", "/v1/presets"),
-            ("design_space", "/v1/design-space"),
-        ):
-            out[oid] = {"200": c.get(url).json()}
-        r = c.post("/v1/jobs", json=REQUESTS["create_job"])
-        out["create_job"] = {"202": r.json()}
-        job_id = r.json()["id"]
-        for _ in range(600):
-            j = c.get(f"/v1/jobs/{job_id}").json()
-            if j["status"] == "succeeded":
-                break
-            time.sleep(0.1)
-        out["get_job"] = {"200": j}
-        out["list_jobs"] = {"200": c.get("/v1/jobs", params={"limit": 1}).json()}
-        r = c.post(
-            "/v1/jobs", json={"kind": "optimise", "request": {"method": "ga", "generations": 1000}}
-        )
-        running = r.json()["id"]
-        for _ in range(600):
-            snapshot = c.get(f"/v1/jobs/{running}").json()
-            if snapshot["status"] == "running" and snapshot["progress"]["done"]:
-                break
-            time.sleep(0.1)
-        # 202: the cancel was requested and the worker has not stopped yet
-        out["cancel_job"] = {"200": c.delete(f"/v1/jobs/{running}").json(), "202": snapshot}
-    out[_JOB_RESULTS] = {
-        kind: run(kind, job.example) for kind, job in JOBS.items() if job.route is None
-    }
-    path.write_text(json.dumps(out, indent=1, sort_keys=True) + "\n")
-
-
-if __name__ == "__main__":  # pragma: no cover
-    record()

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import optim
-from optim.solvers.dispatch import _jsonable
+from optim.jsonable import jsonable
 from service.config import Settings
 from service.operations.inputs import Progress, StopCheck
 from service.operations.kind import JobKind, Plan
@@ -47,7 +47,7 @@ def robust(
     )
     if progress:
         progress(1)
-    return RobustResponse(**_jsonable(c.as_dict()))
+    return RobustResponse(**jsonable(c.as_dict()))
 
 
 def pareto(
@@ -70,7 +70,7 @@ def pareto(
     )
     if progress:
         progress(1)
-    return ParetoResponse(**_jsonable(c.as_dict()))
+    return ParetoResponse(**jsonable(c.as_dict()))
 
 
 def prepare_robust(req: RobustRequest | ParetoRequest, cfg: Settings) -> Plan:

@@ -1,20 +1,37 @@
-"""The ``seatopt robust`` and ``seatopt pareto`` commands."""
+"""What the commands share: the progress bar, the type of the subcommand registry, and
+the robust problem's arguments (``robust``, ``pareto`` and ``sweep``)."""
 
 from __future__ import annotations
 
 import argparse
-import json
-from pathlib import Path
+import contextlib
+import sys
+from collections.abc import Callable, Iterator
 
 import optim
 from optim.problem.constraints import ConstraintSettings
 from optim.problem.objectives import OBJECTIVE_KINDS, Objective
 from optim.robust.nlp import ROBUST_SCREENING
 from optim.robust.population import DEFAULT_DISTRIBUTION, BodyMassDistribution, default_population
-from optim.robust.problem import MEASURES, TravelSettings, robust_problem
+from optim.robust.problem import MEASURES, RobustProblem, TravelSettings, robust_problem
 from optim.robust.scenarios import DEFAULT_MIX, Scenario, ScenarioMix
 
-__all__ = ["add_robust_commands"]
+__all__ = ["Subparsers", "progress_bar", "add_robust_arguments", "robust_problem_from_args"]
+
+#: What ``ArgumentParser.add_subparsers`` returns; each command module adds its parsers to it.
+Subparsers = argparse._SubParsersAction
+
+
+@contextlib.contextmanager
+def progress_bar(title: str, total: int | None = None) -> Iterator[Callable[[int], None] | None]:
+    """A progress bar on a terminal (alive-progress, pymoo's own), nothing otherwise."""
+    if not sys.stderr.isatty():
+        yield None
+        return
+    from alive_progress import alive_bar
+
+    with alive_bar(total, title=title, file=sys.stderr, enrich_print=False) as bar:
+        yield lambda _n: bar()
 
 
 def _scenario(text: str) -> tuple[str, float, float, float]:
@@ -29,7 +46,8 @@ def _scenario(text: str) -> tuple[str, float, float, float]:
         raise argparse.ArgumentTypeError(f"expected numbers in {text!r}") from None
 
 
-def _problem(args: argparse.Namespace):
+def robust_problem_from_args(args: argparse.Namespace) -> RobustProblem:
+    """The robust problem of the arguments :func:`add_robust_arguments` adds."""
     preset = optim.get_preset(args.preset)
     dist = DEFAULT_DISTRIBUTION
     if args.mass_range:
@@ -60,83 +78,8 @@ def _problem(args: argparse.Namespace):
     )
 
 
-def _bar(title: str, total: int):
-    from .cli import _progress
-
-    return _progress(title, total)
-
-
-def _robust(args: argparse.Namespace) -> int:
-    from optim.robust.comparison import compare_robust
-
-    rp = _problem(args)
-    with _bar("robust", 4) as tick:
-        c = compare_robust(
-            rp,
-            seed=args.seed,
-            starts=args.starts,
-            basins=args.basins,
-            screening=args.screening,
-            ga=not args.no_ga,
-            taguchi=not args.no_taguchi,
-            ga_generations=args.generations,
-            ga_pop_size=args.pop_size,
-            time_limit=args.time_limit,
-            progress=tick,
-        )
-    print(c.format())
-    if args.plot:
-        from optim.reports.plotting import plot_robust_comparison
-
-        print(f"plot: {plot_robust_comparison(c, args.plot)}")
-    if args.json:
-        Path(args.json).write_text(json.dumps(_clean(c.as_dict()), indent=2) + "\n")
-        print(f"json: {args.json}")
-    return 0 if c.robust.success else 1
-
-
-def _pareto(args: argparse.Namespace) -> int:
-    from optim.robust.pareto import compare_fronts
-
-    rp = _problem(args)
-    with _bar("pareto", args.front_points + 1) as tick:
-        c = compare_fronts(
-            rp,
-            points=args.front_points,
-            min_ratio=args.min_ratio,
-            seed=args.seed,
-            screening=args.screening,
-            basins=args.basins,
-            pop_size=args.pop_size,
-            generations=args.generations,
-            progress=tick,
-            time_limit=args.time_limit,
-        )
-    print(c.format())
-    if args.plot:
-        from optim.reports.plotting import plot_pareto
-
-        out = plot_pareto(
-            {"epsilon-constraint NLP": c.front.F, "NSGA-II": c.nsga2.F},
-            args.plot,
-            reference=c.reference,
-            xlabel=f"{rp.measure} {rp.base.objective.kind}",
-            title=rp.objective.describe(),
-        )
-        print(f"plot: {out}")
-    if args.json:
-        Path(args.json).write_text(json.dumps(_clean(c.as_dict()), indent=2) + "\n")
-        print(f"json: {args.json}")
-    return 0 if not c.violations else 1
-
-
-def _clean(v):
-    from optim.solvers.dispatch import _jsonable
-
-    return _jsonable(v)
-
-
-def _common(p: argparse.ArgumentParser) -> None:
+def add_robust_arguments(p: argparse.ArgumentParser) -> None:
+    """The robust problem's arguments, the seed, the solvers' budgets and ``--json``."""
     p.add_argument("--preset", default="study-calibrated", choices=optim.PRESET_NAMES)
     p.add_argument("--objective", default="a8", choices=OBJECTIVE_KINDS)
     p.add_argument(
@@ -191,30 +134,3 @@ def _common(p: argparse.ArgumentParser) -> None:
     p.add_argument("--pop-size", type=int, default=40, help="GA / NSGA-II population")
     p.add_argument("--time-limit", type=float, default=None, help="per solver, s")
     p.add_argument("--json", default=None, help="write the result as JSON")
-
-
-def add_robust_commands(sub: argparse._SubParsersAction) -> None:
-    """Add ``robust`` and ``pareto`` to the ``seatopt`` subcommands."""
-    rb = sub.add_parser(
-        "robust",
-        help="robust design for a population of occupants on a road mix; nominal vs robust optimum",
-    )
-    _common(rb)
-    rb.add_argument("--starts", type=int, default=2, help="hypercube starts")
-    rb.add_argument("--no-ga", action="store_true", help="skip the GA baseline")
-    rb.add_argument("--no-taguchi", action="store_true", help="skip the crossed array")
-    rb.add_argument("--plot", default="robust.png", help="PNG path ('' for none)")
-    rb.set_defaults(func=_robust)
-    pa = sub.add_parser(
-        "pareto", help="comfort-travel Pareto front: epsilon-constraint NLP and NSGA-II"
-    )
-    _common(pa)
-    pa.add_argument("--front-points", type=int, default=8, help="epsilon values")
-    pa.add_argument(
-        "--min-ratio",
-        type=float,
-        default=0.02,
-        help="smallest epsilon over the unconstrained optimum's travel",
-    )
-    pa.add_argument("--plot", default="pareto.png", help="PNG path ('' for none)")
-    pa.set_defaults(func=_pareto)
