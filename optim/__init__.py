@@ -1,6 +1,6 @@
 """seatopt's library: the 7-DOF seat-occupant-vehicle model and its tools.
 
-``optim`` never imports FastAPI or pydantic; :mod:`service` is the HTTP and
+``optim`` never imports FastAPI or pydantic; ``service`` is the HTTP and
 command-line skin over it.
 """
 

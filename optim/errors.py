@@ -1,6 +1,6 @@
 """Exceptions and warnings raised by seatopt.
 
-Every exception subclasses both :class:`SeatoptError` and the matching
+Every exception subclasses both [`SeatoptError`][optim.errors.SeatoptError] and the matching
 builtin, so callers may catch either ``InvalidInputError`` or ``ValueError``.
 Messages follow the pattern "expected ..., got ...".
 """
@@ -52,9 +52,9 @@ class SolverError(SeatoptError, RuntimeError):
 class Cancelled(SeatoptError):
     """Work stopped because its ``should_stop`` callable returned True.
 
-    Raised between the steps of long work (e.g. :func:`optim.reports.study.run_study`);
-    the optimisers instead return a result with status ``"cancelled"``.
-    """
+    Raised between the steps of long work (e.g.
+    [`optim.reports.study.run_study`][optim.reports.study.run_study]); the optimisers instead return
+    a result with status ``"cancelled"``."""
 
 
 class SeatoptWarning(UserWarning):

@@ -1,8 +1,8 @@
 """Elementary functions for formulas written once for numpy and CasADi.
 
 Component and constraint formulas take a ``xp`` namespace so the same code
-evaluates numbers (:data:`NUMPY`, the default) or builds CasADi expressions
-(the namespace :mod:`optim.solvers.nlp` passes; CasADi is imported only there).
+evaluates numbers ([`NUMPY`][optim.numerics.NUMPY], the default) or builds CasADi expressions
+(the namespace [`optim.solvers.nlp`][optim.solvers.nlp] passes; CasADi is imported only there).
 """
 
 from __future__ import annotations

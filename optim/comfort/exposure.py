@@ -114,7 +114,7 @@ def vibration_total_value(aw: Mapping[str, float], purpose: Purpose = "health") 
     aw : mapping axis -> float, m/s^2
         Weighted r.m.s. per axis (``x``, ``y``, ``z``; missing axes count 0).
     purpose : {"health", "comfort", "comfort-back", "comfort-feet"}
-        Selects the k factors, see :data:`K_FACTORS`.
+        Selects the k factors, see [`K_FACTORS`][optim.comfort.exposure.K_FACTORS].
 
     Examples
     --------
@@ -269,9 +269,10 @@ def evaluate_axes(
         Unweighted accelerations of equal length, axes among ``x, y, z``.
     fs : float, Hz
     purpose : {"health", "comfort", "comfort-back", "comfort-feet"}
-        Weightings and k factors (:data:`AXIS_WEIGHTINGS`, :data:`K_FACTORS`).
+        Weightings and k factors ([`AXIS_WEIGHTINGS`][optim.comfort.exposure.AXIS_WEIGHTINGS],
+        [`K_FACTORS`][optim.comfort.exposure.K_FACTORS]).
     daily_duration : float, s
-    offset : see :func:`optim.comfort.metrics.remove_offset`
+    offset : see [`optim.comfort.metrics.remove_offset`][optim.comfort.metrics.remove_offset]
 
     Raises
     ------

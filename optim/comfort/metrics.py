@@ -8,11 +8,10 @@ transition and an upward step, ``H = H_h H_l H_t H_s`` with ``p = j 2 pi f``:
 * ``H_t = K (1 + p/w3) / (1 + p/(Q4 w4) + (p/w4)^2)``
 * ``H_s = (w5/w6)^2 (1 + p/(Q5 w5) + (p/w5)^2) / (1 + p/(Q6 w6) + (p/w6)^2)``
 
-Sampled signals are weighted exactly in the frequency domain (zero-padded
-real FFT times the analog ``H(f)``, magnitude and phase), which is within
-the ISO 8041-1 tolerance up to 80 Hz at every sample rate of at least
-:data:`MIN_SAMPLE_RATE`, unlike an unwarped bilinear filter (14 % low at
-80 Hz when sampled at 500 Hz).
+Sampled signals are weighted exactly in the frequency domain (zero-padded real FFT times the analog
+``H(f)``, magnitude and phase), which is within the ISO 8041-1 tolerance up to 80 Hz at every sample
+rate of at least [`MIN_SAMPLE_RATE`][optim.comfort.metrics.MIN_SAMPLE_RATE], unlike an unwarped
+bilinear filter (14 % low at 80 Hz when sampled at 500 Hz).
 
 Weightings (ISO 2631-1:1997 Table 1 and Annex A; parameters of ISO 8041-1
 formulae 1-5): ``Wk`` vertical (z) on the seat surface, ``Wd`` horizontal
@@ -22,18 +21,16 @@ formulae 1-5): ``Wk`` vertical (z) on the seat surface, ``Wd`` horizontal
 infinite the transition stage has no numerator zero, and ``Wj`` (``f3 = f4``
 infinite) has no transition stage at all.
 
-Measured signals (ISO 2631-1 5.4 asks for signal conditioning without DC):
-an accelerometer offset (e.g. gravity, 9.81 m/s^2) or a slow drift would
-otherwise leak through the weighting's start and end transients and inflate
-every metric. :func:`weight_signal` therefore removes, by default, the least
-squares straight line (``offset="detrend"``; ``"mean"`` removes only the mean,
-``"keep"`` leaves the signal as given) before weighting. Start transient:
-the zero-padded FFT treats the record as zero before its first sample and
-after its last (``edges="pad"``), so after the offset removal what remains
-is the weighting's response to the signal's own first values, which decays
-with the 0.4 Hz band limit (time constant about 0.4 s); ``edges="periodic"``
-avoids it for records of whole periods. The running r.m.s. likewise counts
-the signal as zero before the record starts (ISO 2631-1 6.3.1).
+Measured signals (ISO 2631-1 5.4 asks for signal conditioning without DC): an accelerometer offset
+(e.g. gravity, 9.81 m/s^2) or a slow drift would otherwise leak through the weighting's start and
+end transients and inflate every metric. [`weight_signal`][optim.comfort.metrics.weight_signal]
+therefore removes, by default, the least squares straight line (``offset="detrend"``; ``"mean"``
+removes only the mean, ``"keep"`` leaves the signal as given) before weighting. Start transient: the
+zero-padded FFT treats the record as zero before its first sample and after its last
+(``edges="pad"``), so after the offset removal what remains is the weighting's response to the
+signal's own first values, which decays with the 0.4 Hz band limit (time constant about 0.4 s);
+``edges="periodic"`` avoids it for records of whole periods. The running r.m.s. likewise counts the
+signal as zero before the record starts (ISO 2631-1 6.3.1).
 
 Evaluation quantities (ISO 2631-1 clause 6): weighted r.m.s. ``a_w``,
 running r.m.s. (linear or exponential, tau = 1 s) and its maximum MTVV,
@@ -101,6 +98,7 @@ _PARAMS: dict[str, tuple[float, ...]] = {
     "Wj": (0.4, 100.0, _INF, _INF, 1.0, 3.75, 0.91, 5.32, 0.91, 1.0),
     "Wf": (0.08, 0.63, _INF, 0.25, 0.86, 0.0625, 0.80, 0.10, 0.80, 1.0),
 }
+#: The frequency weightings' names, ISO 2631-1's and BS 6841's Wb: Wk, Wd, Wb, Wc, We, Wj, Wf.
 WEIGHTINGS: tuple[str, ...] = tuple(_PARAMS)
 
 #: What each weighting is for (ISO 2631-1:1997 Table 1; BS 6841 for Wb).
@@ -154,7 +152,7 @@ def weighting(f: np.ndarray | float, kind: Weighting = "Wk") -> np.ndarray:
     f : array_like, Hz
         Frequencies (>= 0; ``H(0) = 0``).
     kind : {"Wk", "Wd", "Wb", "Wc", "We", "Wj", "Wf"}
-        See :data:`WEIGHTING_USE`.
+        See [`WEIGHTING_USE`][optim.comfort.metrics.WEIGHTING_USE].
 
     Examples
     --------
@@ -261,15 +259,13 @@ def weight_signal(
 ) -> np.ndarray:
     """Frequency-weighted acceleration, m/s^2, by exact FFT weighting.
 
-    ``edges="pad"`` (default, for measured signals) zero-pads to at least
-    twice the length, so the weighting's impulse response does not wrap
-    around (the signal is taken as zero outside the record, which adds
-    start and end transients). ``edges="periodic"`` treats the record as one
-    period (exact for periodic signals sampled over whole periods).
-    ``offset`` is removed first, see :func:`remove_offset` and the module
-    notes on the start transient; the default ``None`` is ``detrend`` with
-    ``edges="pad"`` and ``mean`` with ``edges="periodic"`` (a periodic record
-    has no drift, and a fitted line would add a sawtooth).
+    ``edges="pad"`` (default, for measured signals) zero-pads to at least twice the length, so the
+    weighting's impulse response does not wrap around (the signal is taken as zero outside the
+    record, which adds start and end transients). ``edges="periodic"`` treats the record as one
+    period (exact for periodic signals sampled over whole periods). ``offset`` is removed first, see
+    [`remove_offset`][optim.comfort.metrics.remove_offset] and the module notes on the start
+    transient; the default ``None`` is ``detrend`` with ``edges="pad"`` and ``mean`` with
+    ``edges="periodic"`` (a periodic record has no drift, and a fitted line would add a sawtooth).
 
     Raises
     ------
@@ -364,7 +360,7 @@ def gaussian_vdv(aw: float, duration: float) -> float:
 
     Exact in the limit of a long record: the fourth moment of a zero-mean
     Gaussian is ``3 sigma^4``, so ``int a^4 dt -> 3 a_w^4 T``. It is 6 %
-    below :func:`estimated_vdv` (``3^(1/4) = 1.316`` against 1.4).
+    below [`estimated_vdv`][optim.comfort.metrics.estimated_vdv] (``3^(1/4) = 1.316`` against 1.4).
 
     >>> round(gaussian_vdv(1.0, 27.0), 6)
     3.0
@@ -480,11 +476,11 @@ def comfort_metrics(
     running : {"linear", "exponential"}
         Running r.m.s. for the MTVV.
     edges : {"pad", "periodic"}
-        See :func:`weight_signal`.
+        See [`weight_signal`][optim.comfort.metrics.weight_signal].
     offset : {"detrend", "mean", "keep"} or None
-        Offset and drift removal before weighting, see :func:`remove_offset`;
-        ``None`` (default): ``detrend`` with ``edges="pad"``, ``mean`` with
-        ``edges="periodic"``.
+        Offset and drift removal before weighting, see
+        [`remove_offset`][optim.comfort.metrics.remove_offset]; ``None`` (default): ``detrend`` with
+        ``edges="pad"``, ``mean`` with ``edges="periodic"``.
 
     Examples
     --------
@@ -550,7 +546,7 @@ def seat_from_signals(
     """SEAT = a_w(seat) / a_w(base) (ISO 10326-1), from two accelerations.
 
     Both signals have ``offset`` removed before weighting (see
-    :func:`remove_offset`).
+    [`remove_offset`][optim.comfort.metrics.remove_offset]).
     """
     s, fs = _signal(seat, fs, "signal")
     b, _ = _signal(base, fs, "base_signal")
@@ -585,7 +581,7 @@ def weighted_rms_from_psd(
         ``|Z_dof / Z_input|`` (or complex) on ``f``.
     input_psd : ndarray, m^2/Hz
         One-sided displacement PSD of the input on ``f``.
-    kind : weighting, see :data:`WEIGHTINGS`
+    kind : weighting, see [`WEIGHTINGS`][optim.comfort.metrics.WEIGHTINGS]
     """
     f = np.asarray(f, float)
     g = (

@@ -1,6 +1,6 @@
 """Ride comfort of a design on an ISO 8608 road, by PSD and by simulation.
 
-* :func:`ride_comfort` (frequency domain, no simulation): the weighted
+* [`ride_comfort`][optim.comfort.ride.ride_comfort] (frequency domain, no simulation): the weighted
   r.m.s. head (or any DOF) acceleration
   ``a_w^2 = int |Z_dof/Z0|^2 (2 pi f)^4 Gq(f) W(f)^2 df`` over the road's
   band ``[n1 v, n2 v]``, with A(8), two estimates of the daily VDV (there
@@ -9,9 +9,8 @@
   ``(3 T)^(1/4) a_w`` (exact for the Gaussian response of this linear model
   to a Gaussian road, 6 % below the eVDV), the Annex C reactions, and SEAT
   of the seat over the vehicle floor.
-* :func:`simulate_ride` (time domain): a seeded road profile through the
-  model's exact discretisation, then the ISO 2631-1 metrics of the
-  simulated head acceleration.
+* [`simulate_ride`][optim.comfort.ride.simulate_ride] (time domain): a seeded road profile through
+  the model's exact discretisation, then the ISO 2631-1 metrics of the simulated head acceleration.
 """
 
 from __future__ import annotations
@@ -112,7 +111,7 @@ def ride_comfort(
     params : SystemParameters
     road_class : {"A", ..., "H"}
     speed : float, m/s
-    kind : weighting, see :data:`optim.comfort.metrics.WEIGHTINGS`
+    kind : weighting, see [`optim.comfort.metrics.WEIGHTINGS`][optim.comfort.metrics.WEIGHTINGS]
     dof : DOF whose acceleration is evaluated (default the head).
     daily_duration : float, s
     band : (float, float), cycles/m
@@ -200,15 +199,15 @@ def simulate_ride(
     ----------
     params : SystemParameters
     road_class, speed, duration, sample_rate, method, seed
-        See :func:`optim.comfort.road.road_profile`; ``settle`` seconds of lead-in
-        are simulated and discarded (start-up transient of the model).
+        See [`optim.comfort.road.road_profile`][optim.comfort.road.road_profile]; ``settle`` seconds
+        of lead-in are simulated and discarded (start-up transient of the model).
     kind : weighting
     daily_duration : float, s
     settle : float, s
     should_stop : callable, optional
         Checked after the road, during the simulation (see
-        :func:`optim.physics.timedomain.simulate`) and before the metrics; True raises
-        :class:`~optim.errors.Cancelled`.
+        [`optim.physics.timedomain.simulate`][optim.physics.timedomain.simulate]) and before the
+        metrics; True raises [`Cancelled`][optim.errors.Cancelled].
     """
 
     def check() -> None:

@@ -4,8 +4,8 @@ Coded variables follow the study: ``x = (z - centre) / half_range`` with the
 centre and half range of each factor's low/high bounds.
 
 Designs return coded run matrices (one row per run); decode them with
-:meth:`DesignSpace.decode`. Taguchi orthogonal arrays return level indices
-``0 .. s-1``; :func:`assign_levels` maps them to factor values.
+[`DesignSpace.decode`][optim.doe.designs.DesignSpace.decode]. Taguchi orthogonal arrays return level
+indices ``0 .. s-1``; [`assign_levels`][optim.doe.designs.assign_levels] maps them to factor values.
 """
 
 from __future__ import annotations
@@ -183,10 +183,9 @@ RESOLUTION_V_GENERATORS: dict[int, tuple[tuple[int, ...], ...]] = {
 def fractional_factorial(k: int, resolution: Literal["V"] = "V") -> np.ndarray:
     """Two-level resolution V fraction in coded units (-1, +1), standard order.
 
-    The basic factors form a full factorial (first slowest); each generated
-    factor is the product of the basic columns in
-    :data:`RESOLUTION_V_GENERATORS`, so no main effect or two-factor
-    interaction is aliased with another.
+    The basic factors form a full factorial (first slowest); each generated factor is the product of
+    the basic columns in [`RESOLUTION_V_GENERATORS`][optim.doe.designs.RESOLUTION_V_GENERATORS], so
+    no main effect or two-factor interaction is aliased with another.
 
     Parameters
     ----------
@@ -312,18 +311,18 @@ def central_composite(
         circumscribed design scaled by 1/alpha so the axial points are at +-1;
         ``face-centred``: alpha = 1.
     alpha : rule or float
-        See :func:`ccd_alpha` (ignored for face-centred).
+        See [`ccd_alpha`][optim.doe.designs.ccd_alpha] (ignored for face-centred).
     center : int
         Centre points (>= 0).
     bounds_at : {"factorial", "axial"}
-        Which coded level the factor bounds denote when the design is decoded
-        with :meth:`DesignSpace.decode`: ``factorial`` (default) puts the
-        bounds at +-1; ``axial`` rescales so +-alpha lands on the bounds
-        (the same as ``inscribed``). The study's Table 2 does not say which.
+        Which coded level the factor bounds denote when the design is decoded with
+        [`DesignSpace.decode`][optim.doe.designs.DesignSpace.decode]: ``factorial`` (default) puts
+        the bounds at +-1; ``axial`` rescales so +-alpha lands on the bounds (the same as
+        ``inscribed``). The study's Table 2 does not say which.
     cube : {"full", "resolution-V"}
         The full 2^k cube, or for 5 to 8 factors the resolution V fraction of
-        :func:`fractional_factorial` (half the runs for k = 5, 6, 7; a quarter
-        for k = 8), which still estimates every main effect and two-factor
+        [`fractional_factorial`][optim.doe.designs.fractional_factorial] (half the runs for k = 5,
+        6, 7; a quarter for k = 8), which still estimates every main effect and two-factor
         interaction of the quadratic model.
 
     Returns
@@ -496,10 +495,10 @@ def _block_factorial(m: int) -> np.ndarray:
 def box_behnken(k: int, center: int = 3) -> np.ndarray:
     """Box-Behnken design (Box & Behnken 1960), coded.
 
-    Every block of :func:`box_behnken_blocks` run as a two-level factorial
-    in its factors (the others at 0), then ``center`` centre points. Run
-    counts without centre points: k = 3: 12, 4: 24, 5: 40, 6: 48, 7: 56,
-    9: 120, 10: 160, 11: 176, 12: 192, 16: 384.
+    Every block of [`box_behnken_blocks`][optim.doe.designs.box_behnken_blocks] run as a two-level
+    factorial in its factors (the others at 0), then ``center`` centre points. Run counts without
+    centre points: k = 3: 12, 4: 24, 5: 40, 6: 48, 7: 56, 9: 120, 10: 160, 11: 176, 12: 192, 16:
+    384.
 
     Parameters
     ----------
@@ -688,7 +687,7 @@ def assign_levels(
     Parameters
     ----------
     array : str
-        Array name, see :func:`orthogonal_array`.
+        Array name, see [`orthogonal_array`][optim.doe.designs.orthogonal_array].
     levels : mapping name -> sequence of values
         Level values of each factor; the count must match its column.
     columns : sequence of int, optional

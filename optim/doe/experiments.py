@@ -1,7 +1,7 @@
 """Designs of experiments evaluated on the physics model.
 
 Maps run matrices over a subset of the seven design variables (actual
-units) to :class:`~optim.physics.design.Design` objects, evaluates a response for
+units) to [`Design`][optim.physics.design.Design] objects, evaluates a response for
 all runs in one batched frequency response, and flags runs that cannot be
 built.
 """
@@ -52,7 +52,7 @@ def designs_from_runs(
     """One Design per run; variables not in ``names`` come from ``base``.
 
     Runs whose values are out of a variable's domain come back as the
-    :class:`InfeasibleDesignError` that explains why.
+    [`InfeasibleDesignError`][optim.errors.InfeasibleDesignError] that explains why.
     """
     names = list(names)
     unknown = [n for n in names if n not in DESIGN_VARIABLES]
@@ -163,8 +163,8 @@ def build_design(
     space : DesignSpace
     kind : {"ccd", "full-factorial", "box-behnken", "lhs"}
     ccd_kind, alpha, center, bounds_at, cube
-        See :func:`optim.doe.designs.central_composite` (``center`` also sets the
-        Box-Behnken centre points).
+        See [`optim.doe.designs.central_composite`][optim.doe.designs.central_composite] (``center``
+        also sets the Box-Behnken centre points).
     levels : int
         2 or 3 for a full factorial.
     runs, seed : int
@@ -278,7 +278,7 @@ def taguchi_on_model(
     base : Design
         Values of variables not in ``levels``.
     kind : S/N kind
-    pool : pooling rule, see :func:`optim.doe.taguchi.analyse`
+    pool : pooling rule, see [`optim.doe.taguchi.analyse`][optim.doe.taguchi.analyse]
     labels : mapping, optional
         Display name per variable (default the variable names).
     """
@@ -301,9 +301,8 @@ def region_check(
 ) -> list[list[str]]:
     """Design constraints each run violates (the optimisers' definition).
 
-    Returns, per run, the names from :mod:`optim.problem.constraints` that do not
-    hold; a run that cannot be built at all lists ``"buildable"``.
-    """
+    Returns, per run, the names from [`optim.problem.constraints`][optim.problem.constraints] that
+    do not hold; a run that cannot be built at all lists ``"buildable"``."""
     settings = settings or ConstraintSettings()
     out: list[list[str]] = []
     for d in designs_from_runs(names, Z, base):

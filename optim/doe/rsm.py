@@ -4,13 +4,15 @@
 quadratic or cubic polynomial in coded factors. After fitting:
 
 * ``coef_`` / ``terms_``: coefficients in coded units, ``actual_coef_`` in
-  actual units when a :class:`~optim.doe.designs.DesignSpace` was given;
-* :meth:`anova`: Model, each term (Type III partial sums of squares),
-  Residual, Lack of Fit, Pure Error, Cor Total with SS, df, MS, F, p;
-* :meth:`fit_statistics`, :meth:`coefficient_table`, :meth:`diagnostics`,
-  :meth:`canonical`;
-* :func:`sequential_model_ss`: linear vs mean, 2FI vs linear, quadratic vs
-  2FI, cubic vs quadratic, with lack of fit per order and a suggested model.
+  actual units when a [`DesignSpace`][optim.doe.designs.DesignSpace] was given;
+* [`anova`][optim.doe.rsm.ResponseSurface.anova]: Model, each term (Type III partial sums of
+  squares), Residual, Lack of Fit, Pure Error, Cor Total with SS, df, MS, F, p;
+* [`fit_statistics`][optim.doe.rsm.ResponseSurface.fit_statistics],
+  [`coefficient_table`][optim.doe.rsm.ResponseSurface.coefficient_table],
+  [`diagnostics`][optim.doe.rsm.ResponseSurface.diagnostics],
+  [`canonical`][optim.doe.rsm.ResponseSurface.canonical];
+* [`sequential_model_ss`][optim.doe.rsm.sequential_model_ss]: linear vs mean, 2FI vs linear,
+  quadratic vs 2FI, cubic vs quadratic, with lack of fit per order and a suggested model.
 
 When responses are deterministic (simulation), replicated runs give zero
 pure error; lack of fit is then reported as not estimable with that reason

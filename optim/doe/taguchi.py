@@ -184,7 +184,7 @@ class TaguchiAnovaRow:
 
 @dataclass(frozen=True, slots=True)
 class TaguchiResult:
-    """Outcome of :func:`analyse`.
+    """Outcome of [`analyse`][optim.doe.taguchi.analyse].
 
     Attributes
     ----------
@@ -243,11 +243,11 @@ def analyse(
     ----------
     levels : array_like of int, shape (runs, k)
         0-based level of each factor in each run (e.g. from
-        :func:`optim.doe.designs.assign_levels`).
+        [`optim.doe.designs.assign_levels`][optim.doe.designs.assign_levels]).
     y : array_like, shape (runs,) or (runs, replicates)
     names : sequence of str
         Factor names, length k.
-    kind : S/N kind, see :func:`sn_ratio`.
+    kind : S/N kind, see [`sn_ratio`][optim.doe.taguchi.sn_ratio].
     pool : "auto", list of factor names, or None
         Factors pooled into the error. ``auto`` pools, when there is no
         error degree of freedom, the smallest-SS factors while their

@@ -1,13 +1,12 @@
 """Parameter identification: fit model parameters within physical bounds.
 
-:func:`identify` is the general routine (bounded nonlinear least squares,
-scipy's trust-region-reflective ``least_squares``, from several
-deterministic starts); :func:`calibrate_to_study` applies it to the study's
+[`identify`][optim.physics.calibrate.identify] is the general routine (bounded nonlinear least
+squares, scipy's trust-region-reflective ``least_squares``, from several deterministic starts);
+[`calibrate_to_study`][optim.physics.calibrate.calibrate_to_study] applies it to the study's
 reported head/road peaks. Run ``seatopt calibrate`` to regenerate
-:data:`optim.physics.presets.STUDY_CALIBRATED_FIT`. A fit is applied to a preset by
-:func:`optim.physics.presets.apply_fit`, which lives with the presets so that they
-need nothing from this module.
-"""
+[`optim.physics.presets.STUDY_CALIBRATED_FIT`][optim.physics.presets.STUDY_CALIBRATED_FIT]. A fit is
+applied to a preset by [`optim.physics.presets.apply_fit`][optim.physics.presets.apply_fit], which
+lives with the presets so that they need nothing from this module."""
 
 from __future__ import annotations
 
@@ -54,7 +53,7 @@ STUDY_BOUNDS: dict[str, tuple[float, float]] = {
 
 @dataclass(frozen=True, slots=True, kw_only=True)
 class IdentificationResult:
-    """Outcome of :func:`identify`.
+    """Outcome of [`identify`][optim.physics.calibrate.identify].
 
     Attributes
     ----------
@@ -196,11 +195,10 @@ def identify(
 def study_residuals(preset: Preset, targets: Mapping[str, float] = STUDY_TARGETS) -> np.ndarray:
     """Smooth residuals for the study's head/road peaks.
 
-    ``[d ln|T|/d ln f at f1, the same at f2, (dB(f2) - dB(f1)) - target]``,
-    weighted so that 0.01 Hz of peak shift and 0.05 dB of level weigh alike.
-    Zero slope is necessary for a maximum; :func:`calibrate_to_study`
-    checks afterwards that both are genuine local maxima.
-    """
+    ``[d ln|T|/d ln f at f1, the same at f2, (dB(f2) - dB(f1)) - target]``, weighted so that 0.01 Hz
+    of peak shift and 0.05 dB of level weigh alike. Zero slope is necessary for a maximum;
+    [`calibrate_to_study`][optim.physics.calibrate.calibrate_to_study] checks afterwards that both
+    are genuine local maxima."""
     f1, f2, dl = targets["f1_hz"], targets["f2_hz"], targets["level_difference_db"]
     eps = 1e-4
     f = np.array([f1 * (1 - eps), f1, f1 * (1 + eps), f2 * (1 - eps), f2, f2 * (1 + eps)])
@@ -222,7 +220,8 @@ def calibrate_to_study(
     seed: int = 0,
     regularisation: float = 1e-3,
 ) -> IdentificationResult:
-    """Identify :data:`STUDY_BOUNDS` so the head/road peaks match the study.
+    """Identify [`STUDY_BOUNDS`][optim.physics.calibrate.STUDY_BOUNDS] so the head/road peaks match
+    the study.
 
     Five parameters for three targets leave a family of exact fits; a small
     penalty ``regularisation * ln(v / v_preset)`` on each free parameter picks

@@ -1,19 +1,20 @@
 """The compiled evaluation path of the frequency response, and its fallback.
 
-:func:`optim.physics.response.frequency_response` asks :func:`ratios` for the road
-ratios of a batch; it gets them from the numba kernel of :mod:`optim.physics.kernel`
-(the recursion of :mod:`optim.physics.tree` in real arithmetic, on every core), or
-``None``, and then evaluates the numpy recursion instead. Every batched
-consumer (the DOE runs of :mod:`optim.doe.experiments`, the GA and any screening
-through :meth:`optim.problem.design_problem.DesignProblem.evaluate` and
-:func:`optim.problem.objectives.objective_values`, band-peak refinement, the
-ride-comfort PSD route, the service's evaluations) goes through that one
+[`optim.physics.response.frequency_response`][optim.physics.response.frequency_response] asks
+[`ratios`][optim.physics.compiled.ratios] for the road ratios of a batch; it gets them from the
+numba kernel of [`optim.physics.kernel`][optim.physics.kernel] (the recursion of
+[`optim.physics.tree`][optim.physics.tree] in real arithmetic, on every core), or ``None``, and then
+evaluates the numpy recursion instead. Every batched consumer (the DOE runs of
+[`optim.doe.experiments`][optim.doe.experiments], the GA and any screening through
+[`optim.problem.design_problem.DesignProblem.evaluate`][optim.problem.design_problem.DesignProblem.evaluate]
+and [`optim.problem.objectives.objective_values`][optim.problem.objectives.objective_values],
+band-peak refinement, the ride-comfort PSD route, the service's evaluations) goes through that one
 entry point, so none of them chooses a path.
 
 When the compiled path is used
     numba is importable and ``SEATOPT_COMPILED`` is not ``0``. If numba is
     missing or its compilation fails, seatopt falls back to numpy and says so
-    once per process with a :class:`~optim.errors.SeatoptWarning` (also
+    once per process with a [`SeatoptWarning`][optim.errors.SeatoptWarning] (also
     logged on the ``optim`` logger). ``SEATOPT_COMPILED=0`` selects numpy
     silently.
 
@@ -23,18 +24,16 @@ First-call cost
     writable, else in the user's cache folder, or in ``NUMBA_CACHE_DIR``. A
     later process loads it instead of compiling. The cache is keyed on the
     source file and the CPU model, so a new CPU or an edited kernel compiles
-    once again. :func:`warm` compiles (or loads) both kernels; the Docker
+    once again. [`warm`][optim.physics.compiled.warm] compiles (or loads) both kernels; the Docker
     image runs it at build time.
 
 Threads
-    Batches of :data:`PARALLEL_POINTS` points or more run on every core
-    (numba's ``prange``, ``NUMBA_NUM_THREADS`` threads); smaller ones, and a
-    call made while another thread holds the parallel kernel, run on the
-    calling thread with the GIL released, so concurrent callers (the
-    service's worker threads) never enter numba's thread pool at once. The
-    pool is numba's ``workqueue`` layer, which survives ``fork`` (GNU
-    OpenMP's does not) and, behind that lock, needs no thread safety of its
-    own; ``NUMBA_THREADING_LAYER`` overrides it.
+    Batches of [`PARALLEL_POINTS`][optim.physics.compiled.PARALLEL_POINTS] points or more run on
+    every core (numba's ``prange``, ``NUMBA_NUM_THREADS`` threads); smaller ones, and a call made
+    while another thread holds the parallel kernel, run on the calling thread with the GIL released,
+    so concurrent callers (the service's worker threads) never enter numba's thread pool at once.
+    The pool is numba's ``workqueue`` layer, which survives ``fork`` (GNU OpenMP's does not) and,
+    behind that lock, needs no thread safety of its own; ``NUMBA_THREADING_LAYER`` overrides it.
 """
 
 from __future__ import annotations
@@ -136,7 +135,7 @@ def ratios(P: np.ndarray, w: np.ndarray, coupling: str) -> np.ndarray | None:
     ----------
     P : ndarray, shape (B, 23)
         Parameters of ``B`` designs, columns in
-        :data:`optim.physics.kernel.PARAMETERS` order (SI units).
+        [`optim.physics.kernel.PARAMETERS`][optim.physics.kernel.PARAMETERS] order (SI units).
     w : ndarray, shape (F,), rad/s
         Angular frequencies.
     coupling : {"series", "parallel"}

@@ -80,13 +80,12 @@ def cushion_stiffness_damping(l, d, L, t, material, xp=NUMPY):
     """Cushion stiffness k2c (N/m) and damping c2c (N s/m) of a cell geometry
     (numpy or CasADi via ``xp``).
 
-    ``k2c = Es (E2/Es) A / H`` and ``c2c = eta k2c / (2 pi f_ref)``, with the
-    material constants (``reentrant_angle_deg``, ``solid_modulus``,
-    ``contact_area``, ``height``, ``loss_factor``, ``reference_frequency_hz``)
-    read from ``material``, a :class:`HoneycombCushion`. The one definition
-    used by :meth:`HoneycombCushion.properties`, the design constraints and
-    the NLP.
-    """
+    ``k2c = Es (E2/Es) A / H`` and ``c2c = eta k2c / (2 pi f_ref)``, with the material constants
+    (``reentrant_angle_deg``, ``solid_modulus``, ``contact_area``, ``height``, ``loss_factor``,
+    ``reference_frequency_hz``) read from ``material``, a
+    [`HoneycombCushion`][optim.physics.cushion.HoneycombCushion]. The one definition used by
+    [`HoneycombCushion.properties`][optim.physics.cushion.HoneycombCushion.properties], the design
+    constraints and the NLP."""
     phi = math.radians(material.reentrant_angle_deg)
     k2c = (
         material.solid_modulus

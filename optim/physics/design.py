@@ -1,8 +1,8 @@
 """The seven structural design variables and their mapping to the model.
 
-A :class:`Design` holds the study's seven structural parameters: the
+A [`Design`][optim.physics.design.Design] holds the study's seven structural parameters: the
 honeycomb cushion cell (``l = m``, ``d``, ``L``, ``t``) and the
-double-diamond isolator (``l_d``, ``k``, ``theta``). A :class:`Preset`
+double-diamond isolator (``l_d``, ``k``, ``theta``). A [`Preset`][optim.physics.design.Preset]
 supplies everything else: the vehicle and human parameters, the seat mass,
 the cushion material and the isolator damper. ``Design.parameters(preset)``
 replaces k1, c1 (isolator model) and k2c, c2c (cushion model) in the
@@ -160,9 +160,10 @@ def component_parameters(
 ) -> dict[str, Any]:
     """k1, c1 (isolators) and k2c, c2c (cushion) of a design, any arithmetic.
 
-    The one definition of the design -> model mapping: :meth:`Design.parameters`
-    calls it with numbers, the screening of :mod:`optim.problem.design_problem` with numpy
-    arrays and :mod:`optim.solvers.nlp` with CasADi symbols.
+    The one definition of the design -> model mapping:
+    [`Design.parameters`][optim.physics.design.Design.parameters] calls it with numbers, the
+    screening of [`optim.problem.design_problem`][optim.problem.design_problem] with numpy arrays
+    and [`optim.solvers.nlp`][optim.solvers.nlp] with CasADi symbols.
 
     Parameters
     ----------
@@ -173,7 +174,7 @@ def component_parameters(
     preset : Preset
         Supplies the cushion material and the isolator damper and count.
     xp : namespace
-        :data:`optim.numerics.NUMPY` or the CasADi namespace.
+        [`optim.numerics.NUMPY`][optim.numerics.NUMPY] or the CasADi namespace.
     """
     iso = preset.isolator
     k1, c1 = suspension_stiffness_damping(

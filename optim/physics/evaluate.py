@@ -26,13 +26,14 @@ from optim.physics.response import (
 
 __all__ = ["OUTPUTS", "Evaluation", "evaluate", "resolve_parameters"]
 
-#: Optional outputs of :func:`evaluate`.
+#: Optional outputs of [`evaluate`][optim.physics.evaluate.evaluate].
 OUTPUTS = ("transmissibility", "peaks", "modes", "matrices")
 
 
 @dataclass(frozen=True, slots=True)
 class Evaluation:
-    """Everything :func:`evaluate` computed (unrequested parts are None).
+    """Everything [`evaluate`][optim.physics.evaluate.evaluate] computed (unrequested parts are
+    None).
 
     Attributes
     ----------
@@ -99,7 +100,7 @@ def evaluate(
     frequencies : ndarray, Hz
         Grid; its positive range is the peak-search band.
     outputs : iterable of str
-        Subset of :data:`OUTPUTS`.
+        Subset of [`OUTPUTS`][optim.physics.evaluate.OUTPUTS].
     dof : int or str
         DOF whose peaks are reported (default the head).
     reference : {"road", "floor"}

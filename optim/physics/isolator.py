@@ -94,10 +94,10 @@ def suspension_stiffness_damping(
     """Seat suspension stiffness k1 (N/m) and damping c1 (N s/m) of ``count``
     isolators at bar inclination ``alpha`` (numpy or CasADi via ``xp``).
 
-    Two rhombi in series per isolator: ``K_iso = K / 2`` and
-    ``c_iso = c_h tan^2(alpha) / 2``; ``count`` isolators in parallel.
-    The one definition used by :meth:`DoubleDiamondIsolator.equilibrium`,
-    :meth:`optim.physics.design.Design.parameters` and the NLP.
+    Two rhombi in series per isolator: ``K_iso = K / 2`` and ``c_iso = c_h tan^2(alpha) / 2``;
+    ``count`` isolators in parallel. The one definition used by
+    [`DoubleDiamondIsolator.equilibrium`][optim.physics.isolator.DoubleDiamondIsolator.equilibrium],
+    [`optim.physics.design.Design.parameters`][optim.physics.design.Design.parameters] and the NLP.
     """
     k1 = count * rhombus_stiffness(alpha, alpha0, spring_stiffness, xp) / 2.0
     c1 = count * horizontal_damping * xp.tan(alpha) ** 2 / 2.0
@@ -109,11 +109,11 @@ def equilibrium_angles(load, alpha0, bar_length, spring_stiffness):
     arrays of isolators (numpy, broadcast): NaN where ``load`` reaches the
     peak force (snap-through).
 
-    Vectorised bisection on ``F(alpha) = load`` over ``[alpha_qzs, alpha0]``
-    (``F`` falls monotonically from its peak at ``alpha_qzs`` to 0 at
-    ``alpha0``); 60 halvings shrink the bracket below 1e-18 rad, so this
-    agrees with :meth:`DoubleDiamondIsolator.equilibrium_angle` to rounding.
-    """
+    Vectorised bisection on ``F(alpha) = load`` over ``[alpha_qzs, alpha0]`` (``F`` falls
+    monotonically from its peak at ``alpha_qzs`` to 0 at ``alpha0``); 60 halvings shrink the bracket
+    below 1e-18 rad, so this agrees with
+    [`DoubleDiamondIsolator.equilibrium_angle`][optim.physics.isolator.DoubleDiamondIsolator.equilibrium_angle]
+    to rounding."""
     a0, load, ld, k = (
         np.asarray(v, dtype=float)
         for v in np.broadcast_arrays(alpha0, load, bar_length, spring_stiffness)

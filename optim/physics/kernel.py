@@ -1,26 +1,26 @@
-"""The tree recursion of :mod:`optim.physics.tree` in real arithmetic, compiled by numba.
+"""The tree recursion of [`optim.physics.tree`][optim.physics.tree] in real arithmetic, compiled by
+numba.
 
-Imported only by :mod:`optim.physics.compiled`, and only when numba is importable:
-this module is the numba code, that one decides whether to use it.
+Imported only by [`optim.physics.compiled`][optim.physics.compiled], and only when numba is
+importable: this module is the numba code, that one decides whether to use it.
 
-The arithmetic is :func:`optim.physics.tree.ratios` transcribed operation by operation
-into (real, imaginary) pairs of float64, so LLVM can keep every intermediate in
-registers and vectorise the loop over frequencies (numpy allocates a temporary
-array per operation instead). Complex division is ``a conj(b) / |b|^2``, one
-real division where numpy's scaled (Smith) algorithm takes two; the two agree
-to a few ulp while ``|b|^2`` neither overflows nor underflows, which holds for
-every parameter set :class:`~optim.physics.model.SystemParameters` accepts and every
-angular frequency below 1e70 rad/s (:mod:`optim.physics.compiled` sends higher ones
-to numpy).
-Divisions are most of a point's cost. ``tests/test_compiled.py`` holds the
-kernel to the numpy recursion to 1e-12 relative on random parameter sets.
+The arithmetic is [`optim.physics.tree.ratios`][optim.physics.tree.ratios] transcribed operation by
+operation into (real, imaginary) pairs of float64, so LLVM can keep every intermediate in registers
+and vectorise the loop over frequencies (numpy allocates a temporary array per operation instead).
+Complex division is ``a conj(b) / |b|^2``, one real division where numpy's scaled (Smith) algorithm
+takes two; the two agree to a few ulp while ``|b|^2`` neither overflows nor underflows, which holds
+for every parameter set [`SystemParameters`][optim.physics.model.SystemParameters] accepts and every
+angular frequency below 1e70 rad/s ([`optim.physics.compiled`][optim.physics.compiled] sends higher
+ones to numpy). Divisions are most of a point's cost. ``tests/test_compiled.py`` holds the kernel to
+the numpy recursion to 1e-12 relative on random parameter sets.
 
-Per point (design, frequency) the kernel writes the seven road ratios
-``Z_i / Z0`` (the floor ratios are one division of these, done by
-:class:`optim.physics.response.FrequencyResponse` when first read).
+Per point (design, frequency) the kernel writes the seven road ratios ``Z_i / Z0`` (the floor ratios
+are one division of these, done by
+[`optim.physics.response.FrequencyResponse`][optim.physics.response.FrequencyResponse] when first
+read).
 
 Work is split over ``prange`` tasks of one design and a block of
-:data:`BLOCK` frequencies, so one design with many frequencies also uses
+[`BLOCK`][optim.physics.kernel.BLOCK] frequencies, so one design with many frequencies also uses
 every core. Each task computes into a small scratch array of separate real and
 imaginary planes (the layout LLVM vectorises), then interleaves them into the
 complex output.
@@ -141,9 +141,9 @@ def _task(P, w, series, road, t, nblk, buf):
 
 @njit(parallel=True, **_FAST)
 def ratios_parallel(P, w, series, road):
-    """Fill ``road`` (B, 7, F), complex, with ``Z_i / Z0`` from parameters ``P``
-    (B, 23) in :data:`PARAMETERS` order and angular frequencies ``w`` (F,),
-    rad/s, on every core."""
+    """Fill ``road`` (B, 7, F), complex, with ``Z_i / Z0`` from parameters ``P`` (B, 23) in
+    [`PARAMETERS`][optim.physics.kernel.PARAMETERS] order and angular frequencies ``w`` (F,), rad/s,
+    on every core."""
     nblk = (w.shape[0] + BLOCK - 1) // BLOCK
     for t in prange(P.shape[0] * nblk):
         _task(P, w, series, road, t, nblk, np.empty((14, BLOCK)))
@@ -151,8 +151,8 @@ def ratios_parallel(P, w, series, road):
 
 @njit(**_FAST)
 def ratios_serial(P, w, series, road):
-    """:func:`ratios_parallel` on the calling thread (small batches, and
-    concurrent callers); releases the GIL."""
+    """[`ratios_parallel`][optim.physics.kernel.ratios_parallel] on the calling thread (small
+    batches, and concurrent callers); releases the GIL."""
     nblk = (w.shape[0] + BLOCK - 1) // BLOCK
     buf = np.empty((14, BLOCK))
     for t in range(P.shape[0] * nblk):

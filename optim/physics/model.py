@@ -69,7 +69,7 @@ def dof_index(dof: int | str) -> int:
     ----------
     dof : int or str
         Study number (1 seat ... 5 head, 6 vehicle body, 7 wheel) or one of
-        :data:`DOF_NAMES`.
+        [`DOF_NAMES`][optim.physics.model.DOF_NAMES].
 
     Raises
     ------
@@ -265,13 +265,12 @@ def assemble(params: SystemParameters) -> Matrices:
 class StateSpace:
     """Continuous state-space model ``x' = A x + B u`` of the road input.
 
-    The state is ``[z1..z7, v1..v7 - (M^-1 G)_i z0, zc]``: positions, velocities
-    shifted by the feed-through of the tyre damper (so the model is proper in
-    ``u = z0``), and in series the interface position as a first-order state.
-    Outputs ``y = Cd x + Dd u`` are the seven displacements, then the seven
-    velocities; ``Ca x + Da u`` gives the seven accelerations except the
-    wheel's ``(c7/m7) z0'`` term, which :func:`optim.physics.timedomain.simulate` adds.
-    """
+    The state is ``[z1..z7, v1..v7 - (M^-1 G)_i z0, zc]``: positions, velocities shifted by the
+    feed-through of the tyre damper (so the model is proper in ``u = z0``), and in series the
+    interface position as a first-order state. Outputs ``y = Cd x + Dd u`` are the seven
+    displacements, then the seven velocities; ``Ca x + Da u`` gives the seven accelerations except
+    the wheel's ``(c7/m7) z0'`` term, which
+    [`optim.physics.timedomain.simulate`][optim.physics.timedomain.simulate] adds."""
 
     A: np.ndarray
     B: np.ndarray

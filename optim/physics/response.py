@@ -2,16 +2,15 @@
 
 Two evaluation paths give the same complex transmissibility:
 
-* :func:`frequency_response` (default): the model is a tree hanging from the
-  road, so each sub-tree's dynamic stiffness seen from its attachment point,
-  and each link's displacement ratio, follow bottom-up in O(n) complex
-  operations per frequency; a DOF's transmissibility is the product of the
-  link ratios on its path from the road. Evaluated over designs x
-  frequencies by the compiled kernel of :mod:`optim.physics.compiled` (numba, every
-  core), or by numpy broadcasting when numba is unavailable; the two agree to
+* [`frequency_response`][optim.physics.response.frequency_response] (default): the model is a tree
+  hanging from the road, so each sub-tree's dynamic stiffness seen from its attachment point, and
+  each link's displacement ratio, follow bottom-up in O(n) complex operations per frequency; a DOF's
+  transmissibility is the product of the link ratios on its path from the road. Evaluated over
+  designs x frequencies by the compiled kernel of [`optim.physics.compiled`][optim.physics.compiled]
+  (numba, every core), or by numpy broadcasting when numba is unavailable; the two agree to
   rounding.
-* :func:`frequency_response_direct`: ``H(w) = (K - w^2 M + j w C)^-1 (F + j w G)``
-  by a batched dense solve, kept as the reference (it agrees with the
+* [`frequency_response_direct`][optim.physics.response.frequency_response_direct]: ``H(w) = (K - w^2
+  M + j w C)^-1 (F + j w G)`` by a batched dense solve, kept as the reference (it agrees with the
   recursion to about 1e-14).
 """
 
@@ -50,7 +49,8 @@ __all__ = [
 Reference = Literal["road", "floor"]
 ParamsLike = SystemParameters | Sequence[SystemParameters]
 
-#: Upper bound on frequency-grid points accepted by :func:`frequency_grid`.
+#: Upper bound on frequency-grid points accepted by
+#: [`frequency_grid`][optim.physics.response.frequency_grid].
 MAX_GRID_POINTS = 100_000
 
 
@@ -69,7 +69,7 @@ def frequency_grid(
     start_hz, stop_hz : float, Hz
         ``0 < start_hz < stop_hz`` (``start_hz = 0`` allowed for linear).
     points : int
-        2 .. :data:`MAX_GRID_POINTS`.
+        2 .. [`MAX_GRID_POINTS`][optim.physics.response.MAX_GRID_POINTS].
     spacing : {"log", "linear"}
 
     Raises
@@ -214,15 +214,16 @@ def response_arrays(
 ) -> np.ndarray:
     """Transmissibility ``Z_i / Z0`` of parameter arrays by the tree recursion.
 
-    The batch evaluation behind :func:`frequency_response` (compiled when
-    available, see :mod:`optim.physics.compiled`), for callers that hold parameters
-    as arrays (the optimisers' screening) rather than
-    :class:`SystemParameters`; values are not validated.
+    The batch evaluation behind [`frequency_response`][optim.physics.response.frequency_response]
+    (compiled when available, see [`optim.physics.compiled`][optim.physics.compiled]), for callers
+    that hold parameters as arrays (the optimisers' screening) rather than
+    [`SystemParameters`][optim.physics.model.SystemParameters]; values are not validated.
 
     Parameters
     ----------
     P : mapping name -> array of shape (B,) or float
-        The 23 numeric parameters of :class:`SystemParameters` (SI).
+        The 23 numeric parameters of [`SystemParameters`][optim.physics.model.SystemParameters]
+        (SI).
     frequencies : ndarray, shape (F,), Hz
     coupling : {"series", "parallel"}
 
@@ -270,10 +271,10 @@ def frequency_response(
 
     Notes
     -----
-    Evaluated by the compiled kernel (:mod:`optim.physics.compiled`; every core from
-    20,000 design-frequency points), or by numpy broadcasting when numba is
-    missing, fails to compile (one :class:`~optim.errors.SeatoptWarning`) or
-    ``SEATOPT_COMPILED=0``; the two agree to about 1e-14 relative.
+    Evaluated by the compiled kernel ([`optim.physics.compiled`][optim.physics.compiled]; every core
+    from 20,000 design-frequency points), or by numpy broadcasting when numba is missing, fails to
+    compile (one [`SeatoptWarning`][optim.errors.SeatoptWarning]) or ``SEATOPT_COMPILED=0``; the two
+    agree to about 1e-14 relative.
 
     Examples
     --------
@@ -291,10 +292,11 @@ def frequency_response(
 def frequency_response_direct(
     params: ParamsLike, frequencies: np.ndarray | Sequence[float]
 ) -> FrequencyResponse:
-    """Same as :func:`frequency_response` by a batched dense complex solve.
+    """Same as [`frequency_response`][optim.physics.response.frequency_response] by a batched dense
+    complex solve.
 
     ``H = (K - w^2 M + j w C)^-1 (F + j w G)`` for every design and frequency
-    in one :func:`numpy.linalg.solve` call; the reference implementation.
+    in one ``numpy.linalg.solve`` call; the reference implementation.
     """
     batch, batched = _as_batch(params)
     f = _frequencies(frequencies)

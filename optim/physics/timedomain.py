@@ -1,17 +1,15 @@
 """Time response of the 7-DOF model to a sampled road displacement.
 
-The continuous state-space model of :func:`optim.physics.model.state_space` is
-discretised exactly for a piecewise-linear (first-order hold, default) or
-piecewise-constant (zero-order hold) road between samples with
-:func:`scipy.signal.cont2discrete`, and propagated in modal coordinates:
-the discrete state matrix is diagonalised once, each mode is a first-order
-recursion run by :func:`scipy.signal.lfilter` (compiled, block by block with its
-state carried over), and the outputs are the modes' real combination. This is
-the same recursion as :func:`scipy.signal.dlsim` (tested to 1e-9 of the
-response's peak), about 30x faster on long records because dlsim steps in a
-Python loop; a state matrix whose eigenvectors are too ill-conditioned for that
-(never seen on the presets) is propagated by dlsim instead.
-"""
+The continuous state-space model of
+[`optim.physics.model.state_space`][optim.physics.model.state_space] is discretised exactly for a
+piecewise-linear (first-order hold, default) or piecewise-constant (zero-order hold) road between
+samples with ``scipy.signal.cont2discrete``, and propagated in modal coordinates: the discrete state
+matrix is diagonalised once, each mode is a first-order recursion run by ``scipy.signal.lfilter``
+(compiled, block by block with its state carried over), and the outputs are the modes' real
+combination. This is the same recursion as ``scipy.signal.dlsim`` (tested to 1e-9 of the response's
+peak), about 30x faster on long records because dlsim steps in a Python loop; a state matrix whose
+eigenvectors are too ill-conditioned for that (never seen on the presets) is propagated by dlsim
+instead."""
 
 from __future__ import annotations
 
@@ -32,7 +30,8 @@ __all__ = ["TimeResponse", "simulate", "sine_input", "half_sine_bump"]
 _BLOCK = 1 << 15
 #: Largest condition number of the eigenvector matrix used for the modal path.
 _MAX_MODAL_CONDITION = 1e6
-#: Offset of the modes' input, relative to the road's peak (see :func:`_propagate`).
+#: Offset of the modes' input, relative to the road's peak (see
+#: [`_propagate`][optim.physics.timedomain._propagate]).
 _SUBNORMAL_GUARD = 1e-150
 
 
@@ -91,7 +90,7 @@ def simulate(
         road, default) or zero-order.
     should_stop : callable, optional
         Checked between blocks of 32,768 samples; True raises
-        :class:`~optim.errors.Cancelled`.
+        [`Cancelled`][optim.errors.Cancelled].
 
     Returns
     -------

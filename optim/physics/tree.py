@@ -6,8 +6,8 @@ complex stiffness ``s = k + j w c``; the child's motion relative to its
 parent is ``r = s / (s + D)`` and it adds ``D r`` at the parent. A DOF's
 transmissibility is the product of the ratios on its path from the road.
 
-:func:`ratios` takes a ``make(re, im)`` factory, so the same code runs on
-numpy complex arrays (the service path) and on :class:`Cx` pairs of CasADi
+[`ratios`][optim.physics.tree.ratios] takes a ``make(re, im)`` factory, so the same code runs on
+numpy complex arrays (the service path) and on [`Cx`][optim.physics.tree.Cx] pairs of CasADi
 expressions (the NLP's exact derivatives).
 """
 

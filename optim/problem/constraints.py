@@ -1,8 +1,9 @@
 """Design constraints: one definition for the NLP, the GA, DOE checks and the API.
 
-Every constraint is written once in :func:`constraint_expressions`, over
-numbers (numpy) or CasADi symbols, and reported as a row with its name,
-value, bound, sense, whether it holds and whether it is active.
+Every constraint is written once in
+[`constraint_expressions`][optim.problem.constraints.constraint_expressions], over numbers (numpy)
+or CasADi symbols, and reported as a row with its name, value, bound, sense, whether it holds and
+whether it is active.
 
 Defaults and their reasons
 --------------------------
@@ -226,7 +227,7 @@ def constraint_expressions(
         Supplies the load, the occupant mass and the cushion constants.
     settings : ConstraintSettings
     xp : namespace
-        :data:`optim.numerics.NUMPY` or the CasADi namespace.
+        [`optim.numerics.NUMPY`][optim.numerics.NUMPY] or the CasADi namespace.
     """
     l, d, L, t = (
         x["beam_length"],

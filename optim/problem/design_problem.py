@@ -1,10 +1,9 @@
 """A design problem in scaled variables, evaluated with numpy.
 
-Shared by the GA, the differential-evolution reference and the final
-checks of every optimiser: free variables scaled to [0, 1] over their
-bounds, the others fixed; objective and constraints from
-:mod:`optim.problem.objectives` and :mod:`optim.problem.constraints`.
-"""
+Shared by the GA, the differential-evolution reference and the final checks of every optimiser: free
+variables scaled to [0, 1] over their bounds, the others fixed; objective and constraints from
+[`optim.problem.objectives`][optim.problem.objectives] and
+[`optim.problem.constraints`][optim.problem.constraints]."""
 
 from __future__ import annotations
 
@@ -54,7 +53,8 @@ class DesignProblem:
     free : sequence of str
         Design variables to optimise (default all seven).
     bounds : mapping name -> (low, high)
-        Bounds of the free variables (default :data:`DEFAULT_BOUNDS`).
+        Bounds of the free variables (default
+        [`DEFAULT_BOUNDS`][optim.problem.constraints.DEFAULT_BOUNDS]).
     fixed : Design
         Values of the variables not free (default the study's run 1).
     objective : Objective
@@ -165,7 +165,7 @@ class DesignProblem:
         return self.preset.supported_mass * STANDARD_GRAVITY / self.preset.isolator.count
 
     def _box_is_valid(self) -> bool:
-        """True when every design in the bounds passes :class:`Design`'s
+        """True when every design in the bounds passes [`Design`][optim.physics.design.Design]'s
         range checks (they are intervals, so checking the corners of each
         variable's range suffices)."""
         base = self.fixed
@@ -191,9 +191,9 @@ class DesignProblem:
             Isolator bar inclination at equilibrium (NaN: snap-through).
         P : dict name -> ndarray, shape (n,)
             The 23 numeric model parameters (k1, c1, k2c, c2c by
-            :func:`optim.physics.design.component_parameters`).
+            [`optim.physics.design.component_parameters`][optim.physics.design.component_parameters]).
         ok : ndarray of bool, shape (n,)
-            Rows a :class:`~optim.physics.design.Design` accepts and whose model
+            Rows a [`Design`][optim.physics.design.Design] accepts and whose model
             exists (walls apart, isolator stable, parameters in range).
         """
         U = np.atleast_2d(np.asarray(U, dtype=float))
@@ -234,11 +234,13 @@ class DesignProblem:
 
     def screen(self, U: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Objective and normalised constraints of many scaled designs in one
-        batched evaluation (the global phase of :mod:`optim.solvers.nlp`).
+        batched evaluation (the global phase of [`optim.solvers.nlp`][optim.solvers.nlp]).
 
-        The objective is :func:`optim.problem.objectives.screening_values` (for the
-        band peak the maximum on the objective's grid, not refined);
-        :data:`PENALTY_OBJECTIVE` where the model cannot be built.
+        The objective is
+        [`optim.problem.objectives.screening_values`][optim.problem.objectives.screening_values]
+        (for the band peak the maximum on the objective's grid, not refined);
+        [`PENALTY_OBJECTIVE`][optim.problem.design_problem.PENALTY_OBJECTIVE] where the model cannot
+        be built.
 
         Returns
         -------
@@ -262,8 +264,9 @@ class DesignProblem:
         return np.where(np.isfinite(f), f, PENALTY_OBJECTIVE), G
 
     def evaluate(self, U: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """Exact objective and normalised constraints (``g <= 0``) of scaled
-        designs: :meth:`screen`, with band peaks refined on the exact model.
+        """Exact objective and normalised constraints (``g <= 0``) of scaled designs:
+        [`screen`][optim.problem.design_problem.DesignProblem.screen], with band peaks refined on
+        the exact model.
 
         Parameters
         ----------
@@ -272,7 +275,8 @@ class DesignProblem:
         Returns
         -------
         f : ndarray, shape (n,)
-            :data:`PENALTY_OBJECTIVE` where the model cannot be built.
+            [`PENALTY_OBJECTIVE`][optim.problem.design_problem.PENALTY_OBJECTIVE] where the model
+            cannot be built.
         G : ndarray, shape (n, n_constraints)
         """
         U = np.atleast_2d(U)

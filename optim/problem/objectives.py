@@ -1,6 +1,6 @@
 """Objectives of design optimisation and experiments, one definition.
 
-An :class:`Objective` names a scalar response of the model:
+An [`Objective`][optim.problem.objectives.Objective] names a scalar response of the model:
 
 * ``at_frequency``: the head/road magnitude at a frequency (the study's 4 Hz);
 * ``band_peak``: its peak over a band (default 0.5-20 Hz);
@@ -10,12 +10,10 @@ An :class:`Objective` names a scalar response of the model:
   daily duration (6.3.3; m/s^1.75);
 * ``a8``: the daily exposure ``a_w sqrt(T / 8 h)`` (m/s^2).
 
-The three comfort objectives are monotone in ``a_w^2``, a weighted sum of
-``|Z_dof/Z0|^2`` over a frequency grid (:meth:`Objective.quadrature`), so
-the NLP keeps exact gradients. :func:`objective_values` evaluates any
-objective exactly for a batch of parameter sets (band peaks refined on the
-exact model).
-"""
+The three comfort objectives are monotone in ``a_w^2``, a weighted sum of ``|Z_dof/Z0|^2`` over a
+frequency grid ([`Objective.quadrature`][optim.problem.objectives.Objective.quadrature]), so the NLP
+keeps exact gradients. [`objective_values`][optim.problem.objectives.objective_values] evaluates any
+objective exactly for a batch of parameter sets (band peaks refined on the exact model)."""
 
 from __future__ import annotations
 
@@ -75,8 +73,9 @@ class Objective:
     speed : float, m/s
         Vehicle speed of the comfort objectives (default 20).
     weighting : str
-        ISO 2631-1 weighting, one of :data:`optim.comfort.metrics.WEIGHTINGS`
-        (default Wk, vertical).
+        ISO 2631-1 weighting, one of
+        [`optim.comfort.metrics.WEIGHTINGS`][optim.comfort.metrics.WEIGHTINGS] (default Wk,
+        vertical).
     daily_duration : float, s
         Exposure per day for ``vdv`` and ``a8`` (default 8 h).
     """
@@ -172,17 +171,17 @@ class Objective:
     def quadrature(self) -> tuple[np.ndarray, np.ndarray]:
         """Frequencies (Hz) and weights ``c`` with ``a_w^2 = sum c |Z/Z0|^2``.
 
-        The road band (:meth:`band`) on a log grid of
-        ``max(grid_points, 400)`` points; weights by :meth:`weights_on`.
-        """
+        The road band ([`band`][optim.problem.objectives.Objective.band]) on a log grid of
+        ``max(grid_points, 400)`` points; weights by
+        [`weights_on`][optim.problem.objectives.Objective.weights_on]."""
         lo, hi = self.band()
         f = frequency_grid(lo, hi, max(int(self.grid_points), 400))
         return f, self.weights_on(f)
 
     def weights_on(self, f: np.ndarray) -> np.ndarray:
-        """Weights ``c`` of the comfort integral on an increasing grid ``f``
-        (Hz): trapezoidal over the nodes inside :meth:`band` (zero outside)
-        times ``(2 pi f)^4 Gq(f) |W(f)|^2``."""
+        """Weights ``c`` of the comfort integral on an increasing grid ``f`` (Hz): trapezoidal over
+        the nodes inside [`band`][optim.problem.objectives.Objective.band] (zero outside) times ``(2
+        pi f)^4 Gq(f) |W(f)|^2``."""
         f = np.asarray(f, dtype=float)
         tw = self.trapezoid_on(f)
         c = np.zeros(f.size)
@@ -197,7 +196,7 @@ class Objective:
 
     def trapezoid_on(self, f: np.ndarray) -> np.ndarray:
         """Trapezoidal weights of the nodes of ``f`` (Hz, increasing) inside
-        :meth:`band`; zero outside it."""
+        [`band`][optim.problem.objectives.Objective.band]; zero outside it."""
         f = np.asarray(f, dtype=float)
         lo, hi = self.band()
         inside = (f >= lo * (1 - 1e-12)) & (f <= hi * (1 + 1e-12))
@@ -253,15 +252,16 @@ def screening_values(
 ) -> np.ndarray:
     """The objective of parameter arrays in one batched evaluation.
 
-    Exact for ``at_frequency`` and the comfort kinds; for ``band_peak`` the
-    maximum over the objective's log grid (:meth:`Objective.grid`), a lower
-    bound of the refined peak that :func:`objective_values` returns. Used to
-    screen thousands of designs before a local search.
+    Exact for ``at_frequency`` and the comfort kinds; for ``band_peak`` the maximum over the
+    objective's log grid ([`Objective.grid`][optim.problem.objectives.Objective.grid]), a lower
+    bound of the refined peak that [`objective_values`][optim.problem.objectives.objective_values]
+    returns. Used to screen thousands of designs before a local search.
 
     Parameters
     ----------
     P : mapping name -> array of shape (B,) or float
-        The 23 numeric parameters (:func:`optim.physics.response.response_arrays`).
+        The 23 numeric parameters
+        ([`optim.physics.response.response_arrays`][optim.physics.response.response_arrays]).
     coupling : {"series", "parallel"}
     objective : Objective
 

@@ -30,7 +30,7 @@ class SolveResult:
     method : str
         ``nlp``, ``ga``, ``rsm-qp``, ``taguchi`` or ``differential-evolution``.
     status : str
-        One of :data:`STATUSES`, mapped from the solver's own status.
+        One of [`STATUSES`][optim.problem.result.STATUSES], mapped from the solver's own status.
     success : bool
         True for ``optimal`` / ``acceptable`` with every constraint satisfied.
     design : dict or None

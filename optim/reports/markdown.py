@@ -1,7 +1,7 @@
 """The study's results as Markdown, written into marked sections of a document.
 
-Every number in the README's fidelity, directional, RSM, Taguchi, methods and
-comfort tables is written here from a :class:`optim.reports.study.StudyReport`, between
+Every number in the README's fidelity, directional, RSM, Taguchi, methods and comfort tables is
+written here from a [`optim.reports.study.StudyReport`][optim.reports.study.StudyReport], between
 marker comments::
 
     <!-- seatopt:methods:begin -->
@@ -303,7 +303,8 @@ _BUILDERS: dict[str, Callable[[StudyReport], list[str]]] = {
 
 
 def study_sections(report: StudyReport) -> dict[str, str]:
-    """Markdown of every section in :data:`SECTIONS`, from one study report."""
+    """Markdown of every section in [`SECTIONS`][optim.reports.markdown.SECTIONS], from one study
+    report."""
     return {name: "\n".join(_BUILDERS[name](report)) for name in SECTIONS}
 
 

@@ -4,7 +4,7 @@
    beside the study's reported ones, and each preset's ride comfort.
 2. Directional checks (the study's sec. 4.4): the change of the 4 Hz
    head/road magnitude when one design variable of run 1 is scaled by
-   0.8 ... 1.2 (:data:`DIRECTIONAL_FACTORS`).
+   0.8 ... 1.2 ([`DIRECTIONAL_FACTORS`][optim.reports.study.DIRECTIONAL_FACTORS]).
 3. RSM: a central composite design over the four cushion factors within the
    study's bounds, evaluated on the model (4 Hz head/road magnitude), a
    quadratic fit, its ANOVA, fit statistics and canonical analysis.
@@ -16,9 +16,9 @@
    on an ISO 8608 class C road at 20 m/s.
 
 Each part is printed beside the study's reported values, signs and rankings
-(:meth:`StudyReport.format`); :mod:`optim.reports.markdown` writes the same results as
-the README's Markdown tables.
-"""
+([`StudyReport.format`][optim.reports.study.StudyReport.format]);
+[`optim.reports.markdown`][optim.reports.markdown] writes the same results as the README's Markdown
+tables."""
 
 from __future__ import annotations
 
@@ -94,7 +94,8 @@ STUDY_TAGUCHI_EFFECTS = {
 }
 
 #: L8 levels (the study's parameter-design region; see
-#: :data:`optim.problem.constraints.STUDY_REGION` for their provenance).
+#: [`optim.problem.constraints.STUDY_REGION`][optim.problem.constraints.STUDY_REGION] for their
+#: provenance).
 TAGUCHI_LEVELS: dict[str, tuple[float, float]] = STUDY_REGION
 
 
@@ -257,8 +258,8 @@ def _check(should_stop: Callable[[], bool] | None) -> None:
         raise Cancelled("the study was cancelled")
 
 
-#: Steps of :func:`run_study` reported to its ``progress`` callable: the baseline,
-#: the directional checks, the RSM, the Taguchi experiment and the six solver runs
+#: Steps of [`run_study`][optim.reports.study.run_study] reported to its ``progress`` callable:
+#: the baseline, the directional checks, the RSM, the Taguchi experiment and the six solver runs
 #: of the methods table.
 STUDY_STEPS = 10
 
@@ -276,17 +277,16 @@ def run_optimisation_study(
 ) -> list[MethodRow]:
     """Baseline, RSM-QP, Taguchi, NLP and GA on one table.
 
-    The study's RSM and Taguchi results respect only the variable bounds,
-    so the NLP and GA first run like for like: the study's 4 Hz objective
-    over all seven variables within :data:`optim.problem.constraints.DEFAULT_BOUNDS`
-    with only what the model needs (walls apart, isolator on its stable
-    branch). They then run with every design constraint, and a last NLP
-    minimises the 0.5-20 Hz band peak to show what the 4 Hz optimum leaves
-    elsewhere.
+    The study's RSM and Taguchi results respect only the variable bounds, so the NLP and GA first
+    run like for like: the study's 4 Hz objective over all seven variables within
+    [`optim.problem.constraints.DEFAULT_BOUNDS`][optim.problem.constraints.DEFAULT_BOUNDS] with only
+    what the model needs (walls apart, isolator on its stable branch). They then run with every
+    design constraint, and a last NLP minimises the 0.5-20 Hz band peak to show what the 4 Hz
+    optimum leaves elsewhere.
 
     ``progress`` is passed to each solver (finished starts or generations of that
     run); ``on_step`` is called after each solver run; ``should_stop`` is checked
-    between runs (and passed to the solvers), raising :class:`~optim.errors.Cancelled`.
+    between runs (and passed to the solvers), raising [`Cancelled`][optim.errors.Cancelled].
     """
     full = ConstraintSettings()
     loose = ConstraintSettings.model_validity_only()
@@ -340,7 +340,7 @@ def run_optimisation_study(
 
 @dataclass(frozen=True, slots=True)
 class StudyReport:
-    """Results of :func:`run_study`."""
+    """Results of [`run_study`][optim.reports.study.run_study]."""
 
     baseline: list[BaselineRow]
     directional: DirectionalChecks | None = None
@@ -549,8 +549,8 @@ class StudyReport:
 
 
 def plot_methods(designs: dict[str, dict[str, float]], path, *, format: str | None = None):
-    """The methods comparison figure: head / road transmissibility of each method's
-    design on the study-calibrated preset (``study_methods.png`` of :func:`run_study`).
+    """The methods comparison figure: head / road transmissibility of each method's design on the
+    study-calibrated preset (``study_methods.png`` of [`run_study`][optim.reports.study.run_study]).
 
     Parameters
     ----------
@@ -588,7 +588,8 @@ def run_study(
     output_dir : str or Path or None
         Where the PNG is written; None writes nothing.
     progress : callable, optional
-        Called with the number of finished steps, of :data:`STUDY_STEPS`.
+        Called with the number of finished steps, of
+        [`STUDY_STEPS`][optim.reports.study.STUDY_STEPS].
     starts, seed : int
         NLP multistart count and seed of the NLP and GA runs.
     should_stop : callable, optional

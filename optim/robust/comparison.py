@@ -1,19 +1,19 @@
 """The comparison that matters: the nominal optimum against the robust one.
 
-:func:`compare_robust` solves, with the robust NLP (:mod:`optim.robust.nlp`):
+[`compare_robust`][optim.robust.comparison.compare_robust] solves, with the robust NLP
+([`optim.robust.nlp`][optim.robust.nlp]):
 
 * the *nominal* optimum: the same objective, scenario mix and constraints
   for the preset's own occupant only (what seatopt optimised before);
 * the *robust* optimum: every occupant of the population;
 
 then evaluates both designs for every occupant and scenario
-(:func:`~optim.robust.problem.assess`): worst and mean objective, worst travel
-against the half stroke, feasibility per occupant, and what robustness costs
-at the nominal occupant (the robust design's objective there over the
-nominal design's). Optionally the GA baseline on the robust problem and the
-Taguchi crossed array (:mod:`optim.robust.crossed`) for comparison.
-:meth:`RobustComparison.format` is what ``seatopt robust`` prints.
-"""
+([`assess`][optim.robust.problem.assess]): worst and mean objective, worst travel against the half
+stroke, feasibility per occupant, and what robustness costs at the nominal occupant (the robust
+design's objective there over the nominal design's). Optionally the GA baseline on the robust
+problem and the Taguchi crossed array ([`optim.robust.crossed`][optim.robust.crossed]) for
+comparison. [`RobustComparison.format`][optim.robust.comparison.RobustComparison.format] is what
+``seatopt robust`` prints."""
 
 from __future__ import annotations
 

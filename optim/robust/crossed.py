@@ -8,19 +8,19 @@ the signal-to-noise ratio of each inner run over its outer runs:
 
 * inner array: an orthogonal array over the free design variables at two
   levels (L4/L8/L12/L16 by their number; default levels the study's
-  parameter-design region :data:`~optim.problem.constraints.STUDY_REGION`, the
+  parameter-design region [`STUDY_REGION`][optim.problem.constraints.STUDY_REGION], the
   bounds of a free variable given explicitly otherwise);
 * outer array: the full factorial of the noise factors *occupant* (the
   robust problem's lightest, nominal and heaviest occupants by default) and
   *road* (every scenario of the mix): ``3 x S`` noise conditions;
-* response ``y``: the objective ``J[o, s]`` of :mod:`optim.robust.problem`, with
-  :data:`~optim.problem.design_problem.PENALTY_OBJECTIVE` where an occupant's isolator
+* response ``y``: the objective ``J[o, s]`` of [`optim.robust.problem`][optim.robust.problem], with
+  [`PENALTY_OBJECTIVE`][optim.problem.design_problem.PENALTY_OBJECTIVE] where an occupant's isolator
   snaps through (the model has no static equilibrium), counted in
   ``unbuildable``;
 * smaller-the-better S/N ``-10 log10(mean y^2)`` per inner run
-  (:func:`optim.doe.taguchi.analyse`), the level of each factor with the highest
-  mean S/N, and the additive prediction confirmed on the model with
-  :func:`~optim.robust.problem.assess` over the full population and mix.
+  ([`optim.doe.taguchi.analyse`][optim.doe.taguchi.analyse]), the level of each factor with the
+  highest mean S/N, and the additive prediction confirmed on the model with
+  [`assess`][optim.robust.problem.assess] over the full population and mix.
 
 Taguchi ignores constraints (travel, load margin, sag); the confirmation
 reports which the chosen design violates, so it can be set against the
@@ -106,7 +106,7 @@ def crossed_array(
         Free variables (the control factors), population, scenarios.
     levels : mapping name -> (low, high), optional
         Two levels per control factor (default: the problem's bounds, or
-        :data:`~optim.problem.constraints.STUDY_REGION` for a variable left at the
+        [`STUDY_REGION`][optim.problem.constraints.STUDY_REGION] for a variable left at the
         default bounds).
     noise_masses : sequence of float, kg, optional
         Occupant levels of the outer array (default the population's

@@ -1,4 +1,5 @@
-"""The robust design NLP in CasADi (a CasADi-only module, like :mod:`optim.solvers.nlp`).
+"""The robust design NLP in CasADi (a CasADi-only module, like
+[`optim.solvers.nlp`][optim.solvers.nlp]).
 
 Decision variables: the free design variables scaled to [0, 1], one
 isolator equilibrium angle ``alpha_o`` per occupant (each with its own
@@ -12,26 +13,24 @@ kind one epigraph ``s_o`` per occupant, and for the worst case an epigraph
   population, weights of the mix),
 
 subject, for every occupant, to the design constraints of
-:mod:`optim.problem.constraints` with its load and mass, and, for every occupant and
-scenario, to ``sigmas^2 sigma^2 <= (stroke / 2)^2`` for the suspension travel
-and the cushion compression (:mod:`optim.robust.travel`). ``J^2`` and ``sigma^2``
-are weighted sums of ``|H(f)|^2`` over each scenario's road grid (the
-comfort integral and the displacement-PSD integral of
-:class:`~optim.robust.problem.RobustProblem`), so CasADi differentiates everything
-exactly: the per-frequency response is the model's tree recursion
-(:mod:`optim.physics.tree`) with k1, c1, k2c, c2c from
-:func:`optim.physics.design.component_parameters` and the occupant's scaled human
-parameters, one SX function mapped over frequencies. For ``band_peak`` the
-epigraph holds on the objective's grid plus refined peaks (the exchange
-method of :mod:`optim.solvers.nlp`).
+[`optim.problem.constraints`][optim.problem.constraints] with its load and mass, and, for every
+occupant and scenario, to ``sigmas^2 sigma^2 <= (stroke / 2)^2`` for the suspension travel and the
+cushion compression ([`optim.robust.travel`][optim.robust.travel]). ``J^2`` and ``sigma^2`` are
+weighted sums of ``|H(f)|^2`` over each scenario's road grid (the comfort integral and the
+displacement-PSD integral of [`RobustProblem`][optim.robust.problem.RobustProblem]), so CasADi
+differentiates everything exactly: the per-frequency response is the model's tree recursion
+([`optim.physics.tree`][optim.physics.tree]) with k1, c1, k2c, c2c from
+[`optim.physics.design.component_parameters`][optim.physics.design.component_parameters] and the
+occupant's scaled human parameters, one SX function mapped over frequencies. For ``band_peak`` the
+epigraph holds on the objective's grid plus refined peaks (the exchange method of
+[`optim.solvers.nlp`][optim.solvers.nlp]).
 
 Global phase: a seeded Sobol sample screened in one batched numpy pass
-(:meth:`~optim.robust.problem.RobustProblem.screen`, the same objective and
-constraints), distinct best designs as starts
-(:func:`optim.solvers.nlp.distinct_starts`), then seeded Latin-hypercube starts.
-The stroke limits are NLP parameters, so the epsilon-constraint sweep of
-:mod:`optim.robust.pareto` reuses one solver.
-"""
+([`screen`][optim.robust.problem.RobustProblem.screen], the same objective and constraints),
+distinct best designs as starts
+([`optim.solvers.nlp.distinct_starts`][optim.solvers.nlp.distinct_starts]), then seeded
+Latin-hypercube starts. The stroke limits are NLP parameters, so the epsilon-constraint sweep of
+[`optim.robust.pareto`][optim.robust.pareto] reuses one solver."""
 
 from __future__ import annotations
 
@@ -89,7 +88,7 @@ class _Start:
 
 
 class RobustNLP:
-    """The CasADi/IPOPT NLP of a :class:`~optim.robust.problem.RobustProblem`.
+    """The CasADi/IPOPT NLP of a [`RobustProblem`][optim.robust.problem.RobustProblem].
 
     Parameters
     ----------
@@ -276,10 +275,11 @@ class RobustNLP:
         deadline: float | None = None,
         should_stop: Callable[[], bool] | None = None,
     ) -> tuple[np.ndarray, dict[str, Any]]:
-        """Starts from a screened Sobol sample (see :func:`optim.solvers.nlp.distinct_starts`).
+        """Starts from a screened Sobol sample (see
+        [`optim.solvers.nlp.distinct_starts`][optim.solvers.nlp.distinct_starts]).
 
         The sample is screened in chunks of 64 designs; at a ``deadline`` (a
-        :func:`time.perf_counter` value) or when ``should_stop`` returns True the
+        ``time.perf_counter`` value) or when ``should_stop`` returns True the
         screening stops (the designs screened so far are used; ``info["size"]``
         says how many).
         """
@@ -448,8 +448,8 @@ class RobustNLP:
             the previous point of a sweep).
         limits : (float, float), m, optional
             R.m.s. limits of the suspension travel and cushion compression
-            (default the problem's :attr:`TravelSettings.limits`); the
-            epsilon of :mod:`optim.robust.pareto`.
+            (default the problem's ``TravelSettings.limits``); the
+            epsilon of [`optim.robust.pareto`][optim.robust.pareto].
         max_iterations : int, optional
             IPOPT iterations per start (default IPOPT's ``max_iter``, 500); a
             start stopped by it has status ``max_iterations``.
@@ -600,7 +600,8 @@ def solve_robust_nlp(
     progress: Callable[[int], None] | None = None,
     should_stop: Callable[[], bool] | None = None,
 ) -> SolveResult:
-    """Solve a robust problem with :class:`RobustNLP` (see :meth:`RobustNLP.solve`).
+    """Solve a robust problem with [`RobustNLP`][optim.robust.nlp.RobustNLP] (see
+    [`RobustNLP.solve`][optim.robust.nlp.RobustNLP.solve]).
 
     Examples
     --------

@@ -1,22 +1,21 @@
 """The comfort-travel Pareto front of a robust problem.
 
-Objectives (both minimised, :meth:`~optim.robust.problem.RobustProblem.pareto_values`):
+Objectives (both minimised, [`pareto_values`][optim.robust.problem.RobustProblem.pareto_values]):
 the robust comfort measure (worst-case or expected A(8), or any objective
 kind) and the worst dynamic suspension travel (``sigmas`` x r.m.s., m) over
 occupants and scenarios. Every other constraint holds on the front.
 
-* :func:`epsilon_front`: the epsilon-constraint method with the robust NLP
-  (:mod:`optim.robust.nlp`): first the comfort optimum without a travel
-  limit, then minimum comfort subject to ``travel <= epsilon`` for a
-  geometric sweep of ``epsilon`` below the travel of that optimum, each
-  solve warm-started from the previous point and from the screened basins;
-  the sweep ends at the first infeasible ``epsilon``.
-* :func:`optim.solvers.ga.solve_nsga2`: pymoo's NSGA-II on the same objectives and
-  constraints (the baseline).
-* :func:`hypervolume`: the area dominated by a front up to a reference
+* [`epsilon_front`][optim.robust.pareto.epsilon_front]: the epsilon-constraint method with the
+  robust NLP ([`optim.robust.nlp`][optim.robust.nlp]): first the comfort optimum without a travel
+  limit, then minimum comfort subject to ``travel <= epsilon`` for a geometric sweep of ``epsilon``
+  below the travel of that optimum, each solve warm-started from the previous point and from the
+  screened basins; the sweep ends at the first infeasible ``epsilon``.
+* [`optim.solvers.ga.solve_nsga2`][optim.solvers.ga.solve_nsga2]: pymoo's NSGA-II on the same
+  objectives and constraints (the baseline).
+* [`hypervolume`][optim.robust.pareto.hypervolume]: the area dominated by a front up to a reference
   point (exact in two dimensions: a sum of rectangles).
-* :func:`dominance_violations`: NSGA-II points that beat an epsilon-constraint
-  optimum (lower comfort at a travel within that point's epsilon), beyond a
+* [`dominance_violations`][optim.robust.pareto.dominance_violations]: NSGA-II points that beat an
+  epsilon-constraint optimum (lower comfort at a travel within that point's epsilon), beyond a
   relative tolerance: there should be none.
 """
 
@@ -45,7 +44,8 @@ __all__ = [
     "DOMINANCE_TOL",
 ]
 
-#: Relative tolerance of :func:`dominance_violations` in :func:`compare_fronts`.
+#: Relative tolerance of [`dominance_violations`][optim.robust.pareto.dominance_violations] in
+#: [`compare_fronts`][optim.robust.pareto.compare_fronts].
 DOMINANCE_TOL = 1e-3
 
 
@@ -121,7 +121,7 @@ def epsilon_front(
         they converge in a few dozen; an infeasible limit is given up after
         this many).
     should_stop : callable, optional
-        Passed to every solve; True raises :class:`~optim.errors.Cancelled`.
+        Passed to every solve; True raises [`Cancelled`][optim.errors.Cancelled].
 
     Returns
     -------
@@ -298,8 +298,8 @@ class ParetoComparison:
     hv_nlp, hv_nsga2 : float
         Hypervolumes (comfort unit x m).
     violations : list of dict
-        :func:`dominance_violations` of the NSGA-II points, tolerance
-        :data:`DOMINANCE_TOL`.
+        [`dominance_violations`][optim.robust.pareto.dominance_violations] of the NSGA-II points,
+        tolerance [`DOMINANCE_TOL`][optim.robust.pareto.DOMINANCE_TOL].
     """
 
     problem: RobustProblem
@@ -399,14 +399,14 @@ def compare_fronts(
     ----------
     problem : RobustProblem
     points, min_ratio, seed, screening, basins
-        See :func:`epsilon_front`.
+        See [`epsilon_front`][optim.robust.pareto.epsilon_front].
     pop_size, generations : int
         NSGA-II settings.
     progress : callable, optional
     time_limit : float, s, optional
         Budget of each of the two methods.
     should_stop : callable, optional
-        Passed to both methods; True raises :class:`~optim.errors.Cancelled`.
+        Passed to both methods; True raises [`Cancelled`][optim.errors.Cancelled].
     """
     front = epsilon_front(
         problem,

@@ -18,12 +18,11 @@ female     4221   49.6   73.6   119.3  4.3132     0.2648
 male       4081   59.9   85.0   128.6  4.4540     0.2323
 =========  =====  =====  =====  =====  =========  =======
 
-(:data:`NHANES_BODY_MASS`). They are sample percentiles, not the survey's
-design-weighted population estimates. The default population is a 50/50
-mixture of two log-normal laws with those log-means and log-standard
-deviations, truncated to the range from the 5th-percentile woman (49.6 kg)
-to the 95th-percentile man (128.6 kg): the "small female to large male" a
-seat must accommodate.
+([`NHANES_BODY_MASS`][optim.robust.population.NHANES_BODY_MASS]). They are sample percentiles, not
+the survey's design-weighted population estimates. The default population is a 50/50 mixture of two
+log-normal laws with those log-means and log-standard deviations, truncated to the range from the
+5th-percentile woman (49.6 kg) to the 95th-percentile man (128.6 kg): the "small female to large
+male" a seat must accommodate.
 
 Scaling rule
 ------------
@@ -44,21 +43,19 @@ people) are not modelled.
 
 Isolator load
 -------------
-A seated person's weight is shared by the seat pan, the backrest, the
-floor (feet) and the armrests. Dempster's segment masses as tabulated by
-Winter (*Biomechanics and Motor Control of Human Movement*, 4th ed., 2009,
-Table 4.1; :data:`SEGMENT_FRACTIONS`) bound the seat pan's share: the body
-above the hips (head and neck 0.081, trunk 0.497, both arms 0.100) is
-0.678 of body mass, the thighs add 0.200, of which the knees pass part to
-the feet; with half of the thighs on the seat the share is 0.778. The
-backrest takes about a further 10 % when the occupant leans on it ("Human-seat
+A seated person's weight is shared by the seat pan, the backrest, the floor (feet) and the armrests.
+Dempster's segment masses as tabulated by Winter (*Biomechanics and Motor Control of Human
+Movement*, 4th ed., 2009, Table 4.1;
+[`SEGMENT_FRACTIONS`][optim.robust.population.SEGMENT_FRACTIONS]) bound the seat pan's share: the
+body above the hips (head and neck 0.081, trunk 0.497, both arms 0.100) is 0.678 of body mass, the
+thighs add 0.200, of which the knees pass part to the feet; with half of the thighs on the seat the
+share is 0.778. The backrest takes about a further 10 % when the occupant leans on it ("Human-seat
 interface analysis of upper and lower body weight distribution",
 https://discovery.researcher.life/article/human-seat-interface-analysis-of-upper-and-lower-body-weight-distribution/c763d67091c532fc917336c1744a4c89:
-10-12 % less on the seat pan at back inclines than upright). seatopt takes
-a seat-supported fraction ``seat_fraction`` of body mass of 0.75 by default
-(inside [0.678, 0.778]; a parameter). The low-frequency apparent mass of a
-seated person, which the human model reproduces (its total mass m2 + ... +
-m5), is that seat-supported mass (Fairley & Griffin 1989), so
+10-12 % less on the seat pan at back inclines than upright). seatopt takes a seat-supported fraction
+``seat_fraction`` of body mass of 0.75 by default (inside [0.678, 0.778]; a parameter). The
+low-frequency apparent mass of a seated person, which the human model reproduces (its total mass m2
++ ... + m5), is that seat-supported mass (Fairley & Griffin 1989), so
 
 * the preset's human model (60.67 kg in both presets) represents a body
   mass ``m_ref = (m2 + m3 + m4 + m5) / seat_fraction`` (80.9 kg by default);
@@ -66,9 +63,9 @@ m5), is that seat-supported mass (Fairley & Griffin 1989), so
   preset's isolator load ``supported_mass`` (which also carries the seat
   structure), and its human model is scaled by ``m / m_ref``.
 
-Every constant is a parameter of :class:`BodyMassDistribution` or
-:class:`Population`.
-"""
+Every constant is a parameter of
+[`BodyMassDistribution`][optim.robust.population.BodyMassDistribution] or
+[`Population`][optim.robust.population.Population]."""
 
 from __future__ import annotations
 
@@ -413,7 +410,8 @@ class Population:
         return preset.parameters.occupant_mass / self.seat_fraction
 
     def presets(self, preset: Preset) -> tuple[Preset, ...]:
-        """One :class:`Preset` per occupant (see :func:`occupant_preset`)."""
+        """One [`Preset`][optim.physics.design.Preset] per occupant (see
+        [`occupant_preset`][optim.robust.population.occupant_preset])."""
         return tuple(
             occupant_preset(
                 preset,

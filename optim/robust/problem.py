@@ -1,36 +1,36 @@
 """Robust design: one design for a population of occupants on a mix of roads.
 
-A :class:`RobustProblem` is a layer over a :class:`~optim.problem.design_problem.DesignProblem`
-(free variables, bounds, objective kind, constraint settings): each occupant
-of a :class:`~optim.robust.population.Population` is a variant of the preset
-(:func:`~optim.robust.population.occupant_preset`: scaled human model, its own
-isolator load), so the existing machinery (``DesignProblem.arrays``,
-:func:`~optim.physics.design.component_parameters`, :mod:`optim.problem.constraints`)
-evaluates it unchanged, each occupant with its own static equilibrium.
+A [`RobustProblem`][optim.robust.problem.RobustProblem] is a layer over a
+[`DesignProblem`][optim.problem.design_problem.DesignProblem] (free variables, bounds, objective
+kind, constraint settings): each occupant of a [`Population`][optim.robust.population.Population] is
+a variant of the preset ([`occupant_preset`][optim.robust.population.occupant_preset]: scaled human
+model, its own isolator load), so the existing machinery (``DesignProblem.arrays``,
+[`component_parameters`][optim.physics.design.component_parameters],
+[`optim.problem.constraints`][optim.problem.constraints]) evaluates it unchanged, each occupant with
+its own static equilibrium.
 
-For occupant ``o`` and scenario ``s`` (:mod:`optim.robust.scenarios`):
+For occupant ``o`` and scenario ``s`` ([`optim.robust.scenarios`][optim.robust.scenarios]):
 
 * ``J[o, s]``: the objective kind of the base problem, on the scenario's
   road, speed and daily duration for the comfort kinds (``a8``, ``vdv``,
   ``weighted_rms``), the same for every scenario for ``at_frequency`` and
   ``band_peak`` (they do not depend on the road);
 * ``travel[o, s]``: ``sigmas`` times the r.m.s. suspension travel and
-  cushion compression (:mod:`optim.robust.travel`), constrained to half their
-  strokes (:class:`TravelSettings`);
-* every design constraint of :mod:`optim.problem.constraints` with the occupant's
-  load and mass (stable branch with the load margin, static stroke,
-  cushion sag), for every occupant.
+  cushion compression ([`optim.robust.travel`][optim.robust.travel]), constrained to half their
+  strokes ([`TravelSettings`][optim.robust.problem.TravelSettings]);
+* every design constraint of [`optim.problem.constraints`][optim.problem.constraints] with the
+  occupant's load and mass (stable branch with the load margin, static stroke, cushion sag), for
+  every occupant.
 
 The robust objective (``measure``) is the worst case ``max J[o, s]`` over
 every occupant and every scenario of positive weight, or the expectation
 ``sum_o sum_s w_o w_s J[o, s]`` with the population's quadrature weights.
 
-:meth:`RobustProblem.screen` evaluates many designs in one batched numpy
-pass (the global phase of :mod:`optim.robust.nlp` and the GA); it offers the
-``DesignProblem`` interface the GA uses, so :func:`optim.solvers.ga.solve_ga` runs
-on a robust problem unchanged. :func:`assess` tabulates one design for
-every occupant and scenario.
-"""
+[`RobustProblem.screen`][optim.robust.problem.RobustProblem.screen] evaluates many designs in one
+batched numpy pass (the global phase of [`optim.robust.nlp`][optim.robust.nlp] and the GA); it
+offers the ``DesignProblem`` interface the GA uses, so
+[`optim.solvers.ga.solve_ga`][optim.solvers.ga.solve_ga] runs on a robust problem unchanged.
+[`assess`][optim.robust.problem.assess] tabulates one design for every occupant and scenario."""
 
 from __future__ import annotations
 
@@ -87,7 +87,7 @@ class TravelSettings:
     suspension_stroke : float, m
         Total dynamic stroke of the seat suspension; ``sigmas`` r.m.s.
         travels must fit in half of it (default 30 mm, the static stroke
-        limit of :class:`~optim.problem.constraints.ConstraintSettings`).
+        limit of [`ConstraintSettings`][optim.problem.constraints.ConstraintSettings]).
     cushion_stroke : float, m
         Total dynamic compression range of the cushion (default 25 mm,
         half the cushion height).
@@ -380,7 +380,8 @@ class RobustProblem:
         return self._fg(self.responses(U))
 
     def evaluate(self, U: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """As :meth:`screen`, with band peaks refined on the exact model."""
+        """As [`screen`][optim.robust.problem.RobustProblem.screen], with band peaks refined on the
+        exact model."""
         return self._fg(self.responses(U, refine=self.base.objective.kind == "band_peak"))
 
     def pareto_values(self, U: np.ndarray, refine: bool = True) -> tuple[np.ndarray, np.ndarray]:
@@ -390,12 +391,13 @@ class RobustProblem:
         Returns
         -------
         F : ndarray, shape (n, 2)
-            The robust measure of ``J`` and the worst suspension travel
-            (``sigmas`` x r.m.s., m) over occupants and scenarios of
-            positive weight; :data:`PENALTY_OBJECTIVE` where the model fails.
+            The robust measure of ``J`` and the worst suspension travel (``sigmas`` x r.m.s., m)
+            over occupants and scenarios of positive weight;
+            [`PENALTY_OBJECTIVE`][optim.problem.design_problem.PENALTY_OBJECTIVE] where the model
+            fails.
         G : ndarray, shape (n, m)
-            Every constraint of :meth:`screen` except the suspension travel
-            limits (it is an objective).
+            Every constraint of [`screen`][optim.robust.problem.RobustProblem.screen] except the
+            suspension travel limits (it is an objective).
         """
         r = self.responses(U, refine=refine and self.base.objective.kind == "band_peak")
         n = r["J"].shape[0]
@@ -464,7 +466,8 @@ def robust_problem(
     travel: TravelSettings | None = None,
     **problem: Any,
 ) -> RobustProblem:
-    """A :class:`RobustProblem` from a preset and ``DesignProblem`` fields.
+    """A [`RobustProblem`][optim.robust.problem.RobustProblem] from a preset and ``DesignProblem``
+    fields.
 
     Parameters
     ----------
@@ -474,13 +477,13 @@ def robust_problem(
         Default A(8) of the head (its road fields are replaced by each
         scenario's).
     population : Population, optional
-        Default :func:`~optim.robust.population.default_population` (8 Gauss nodes
+        Default [`default_population`][optim.robust.population.default_population] (8 Gauss nodes
         and the two extremes).
     scenarios, measure, travel
-        See :class:`RobustProblem`.
+        See [`RobustProblem`][optim.robust.problem.RobustProblem].
     **problem
         ``free``, ``bounds``, ``fixed``, ``settings`` of the
-        :class:`~optim.problem.design_problem.DesignProblem`.
+        [`DesignProblem`][optim.problem.design_problem.DesignProblem].
 
     Examples
     --------

@@ -1,21 +1,19 @@
 """Operating scenarios: ISO 8608 road classes x speeds x daily durations, weighted.
 
-A :class:`Scenario` is one road class driven at one speed for a daily
-duration; a :class:`ScenarioMix` weights several (weights >= 0, summing to
-one: the share of days, or of exposure, spent in each). Expectations over
-scenarios use the weights; worst cases take every scenario with a
-positive weight.
+A [`Scenario`][optim.robust.scenarios.Scenario] is one road class driven at one speed for a daily
+duration; a [`ScenarioMix`][optim.robust.scenarios.ScenarioMix] weights several (weights >= 0,
+summing to one: the share of days, or of exposure, spent in each). Expectations over scenarios use
+the weights; worst cases take every scenario with a positive weight.
 
-Default mix (:data:`DEFAULT_MIX`, an assumption stated, not a survey): a
-professional driver's 8-hour day on
+Default mix ([`DEFAULT_MIX`][optim.robust.scenarios.DEFAULT_MIX], an assumption stated, not a
+survey): a professional driver's 8-hour day on
 
 * class A (motorway) at 30 m/s (108 km/h), weight 0.5;
 * class B (main road) at 20 m/s (72 km/h), weight 0.3;
 * class C (rough rural road) at 15 m/s (54 km/h), weight 0.2.
 
-:func:`scenario_grid` builds the full product of road classes, speeds and
-durations with product weights.
-"""
+[`scenario_grid`][optim.robust.scenarios.scenario_grid] builds the full product of road classes,
+speeds and durations with product weights."""
 
 from __future__ import annotations
 
@@ -117,7 +115,7 @@ class ScenarioMix:
 
     @classmethod
     def of(cls, items: Sequence[dict]) -> ScenarioMix:
-        """A mix from dicts of :class:`Scenario` fields, errors named
+        """A mix from dicts of [`Scenario`][optim.robust.scenarios.Scenario] fields, errors named
         ``scenarios.<i>.<field>``."""
         out = []
         for i, d in enumerate(items):

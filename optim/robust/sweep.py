@@ -1,11 +1,11 @@
 """Sweeps: a sample of the design space x occupants x scenarios, in chunks.
 
-A sweep evaluates every design of a sample (any sampler of :mod:`optim.doe.designs`:
-Latin hypercube, scrambled Sobol, central composite, full factorial) for
-every occupant of a :class:`~optim.robust.population.Population` and every scenario
-of a :class:`~optim.robust.scenarios.ScenarioMix`, through the batched evaluation of
-:meth:`optim.robust.problem.RobustProblem.responses` (``response_arrays``: numba, with
-the numpy fallback), one chunk of designs at a time.
+A sweep evaluates every design of a sample (any sampler of [`optim.doe.designs`][optim.doe.designs]:
+Latin hypercube, scrambled Sobol, central composite, full factorial) for every occupant of a
+[`Population`][optim.robust.population.Population] and every scenario of a
+[`ScenarioMix`][optim.robust.scenarios.ScenarioMix], through the batched evaluation of
+[`optim.robust.problem.RobustProblem.responses`][optim.robust.problem.RobustProblem.responses]
+(``response_arrays``: numba, with the numpy fallback), one chunk of designs at a time.
 
 Chunks are independent pure functions of ``(problem, designs of the chunk)``,
 so they can run in this process (``executor="local"``) or as tasks on a
@@ -15,7 +15,7 @@ or on a chunk being recomputed after a worker died (Dask re-runs the tasks of a
 lost worker; each chunk is kept once, by its index).
 
 One row per (design, occupant, scenario), long format, with named,
-unit-labelled columns (:func:`sweep_columns`):
+unit-labelled columns ([`sweep_columns`][optim.robust.sweep.sweep_columns]):
 
 * ``design``, ``occupant``, ``scenario``, ``chunk``: indices;
 * the seven design variables (``beam_length_m``, ..., ``spring_stiffness_n_m``,
@@ -27,7 +27,7 @@ unit-labelled columns (:func:`sweep_columns`):
 * ``feasible``: the model exists and every design constraint of that occupant
   and both travel limits of that scenario hold.
 
-Parquet output (:func:`write_parquet`, one row group per chunk) needs
+Parquet output ([`write_parquet`][optim.robust.sweep.write_parquet], one row group per chunk) needs
 ``pyarrow``; the Dask executor needs ``dask[distributed]``; both are the
 optional extra ``seatopt[dask]`` and are imported only when used.
 """
@@ -65,7 +65,7 @@ __all__ = [
 ]
 
 Sampler = Literal["lhs", "sobol", "ccd", "factorial"]
-#: The samplers of :func:`sample_design`.
+#: The samplers of [`sample_design`][optim.robust.sweep.sample_design].
 SAMPLERS: tuple[str, ...] = ("lhs", "sobol", "ccd", "factorial")
 
 #: Units of the design variables, as column-name suffixes.
@@ -123,12 +123,13 @@ def sample_design(
     k : int
         Number of free variables.
     sampler : {"lhs", "sobol", "ccd", "factorial"}
-        ``lhs``: :func:`optim.doe.designs.latin_hypercube` (``n`` runs, seeded);
-        ``sobol``: scrambled Sobol (``scipy.stats.qmc.Sobol``, ``n`` runs, seeded;
+        ``lhs``: [`optim.doe.designs.latin_hypercube`][optim.doe.designs.latin_hypercube] (``n``
+        runs, seeded); ``sobol``: scrambled Sobol (``scipy.stats.qmc.Sobol``, ``n`` runs, seeded;
         balanced when ``n`` is a power of two); ``ccd``: face-centred
-        :func:`optim.doe.designs.central_composite` (``n`` ignored; axial points on the
-        bounds); ``factorial``: :func:`optim.doe.designs.full_factorial` with ``levels``
-        (2 or 3) per variable (``n`` ignored).
+        [`optim.doe.designs.central_composite`][optim.doe.designs.central_composite] (``n`` ignored;
+        axial points on the bounds); ``factorial``:
+        [`optim.doe.designs.full_factorial`][optim.doe.designs.full_factorial] with ``levels`` (2 or
+        3) per variable (``n`` ignored).
     n : int
         Runs of ``lhs`` and ``sobol``.
     seed : int
@@ -174,8 +175,8 @@ def sample_design(
 
 
 def chunk_values(problem: RobustProblem, U: np.ndarray) -> dict[str, np.ndarray]:
-    """What a chunk computes (the unit of work of a Dask task): the responses of
-    its designs, without the columns that :func:`sweep_chunk` derives from the
+    """What a chunk computes (the unit of work of a Dask task): the responses of its designs,
+    without the columns that [`sweep_chunk`][optim.robust.sweep.sweep_chunk] derives from the
     designs and the indices.
 
     Returns
@@ -199,7 +200,8 @@ def chunk_values(problem: RobustProblem, U: np.ndarray) -> dict[str, np.ndarray]
 def chunk_rows(
     problem: RobustProblem, U: np.ndarray, values: dict[str, np.ndarray], start: int, chunk: int
 ) -> dict[str, Any]:
-    """The rows of a chunk from its designs and :func:`chunk_values`."""
+    """The rows of a chunk from its designs and
+    [`chunk_values`][optim.robust.sweep.chunk_values]."""
     U = np.atleast_2d(np.asarray(U, dtype=float))
     n = U.shape[0]
     O, S = len(problem.problems), len(problem.scenarios)
@@ -241,11 +243,11 @@ def sweep_chunk(problem: RobustProblem, U: np.ndarray, start: int, chunk: int) -
     -------
     dict column name -> ndarray, shape (n * occupants * scenarios,)
         Rows ordered by design, then occupant, then scenario; every column of
-        :func:`sweep_columns` but the text column ``road_class`` (added by
-        :func:`with_labels`). On Dask a task computes :func:`chunk_values` only
-        and the client builds the rows (:func:`chunk_rows`): the design
-        columns, repeated for every occupant and scenario, are most of a row's
-        bytes and need not cross the network.
+        [`sweep_columns`][optim.robust.sweep.sweep_columns] but the text column ``road_class``
+        (added by [`with_labels`][optim.robust.sweep.with_labels]). On Dask a task computes
+        [`chunk_values`][optim.robust.sweep.chunk_values] only and the client builds the rows
+        ([`chunk_rows`][optim.robust.sweep.chunk_rows]): the design columns, repeated for every
+        occupant and scenario, are most of a row's bytes and need not cross the network.
     """
     return chunk_rows(problem, U, chunk_values(problem, U), start, chunk)
 
@@ -276,7 +278,8 @@ class SweepResult:
 
 
 def with_labels(problem: RobustProblem, part: dict[str, Any]) -> dict[str, Any]:
-    """A chunk's rows with the ``road_class`` column, in :func:`sweep_columns` order."""
+    """A chunk's rows with the ``road_class`` column, in
+    [`sweep_columns`][optim.robust.sweep.sweep_columns] order."""
     names = np.array([s.road_class for s in problem.scenarios.scenarios], dtype=object)
     full = dict(part, road_class=names[part["scenario"]])
     return {k: full[k] for k in sweep_columns(problem)}
@@ -337,7 +340,7 @@ def sweep(
     problem : RobustProblem
         Free variables, bounds, objective, population and scenario mix.
     designs : ndarray, shape (n, len(problem.free))
-        Scaled designs in [0, 1] (e.g. :func:`sample_design`).
+        Scaled designs in [0, 1] (e.g. [`sample_design`][optim.robust.sweep.sample_design]).
     chunk_size : int
         Designs per chunk (per task on Dask).
     executor : "local" or dask.distributed.Client
@@ -346,7 +349,7 @@ def sweep(
     path : str or Path, optional
         Write the table to this Parquet file (needs pyarrow).
     keep : bool
-        Return the table in :attr:`SweepResult.columns` as well.
+        Return the table in [`SweepResult.columns`][optim.robust.sweep.SweepResult] as well.
     progress : callable(int), optional
         Called with the number of chunks done.
     should_stop : callable() -> bool, optional

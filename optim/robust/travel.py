@@ -10,21 +10,19 @@ Two relative displacements limit a seat:
   ``z1 - zc = s_2 (z1 - z2) / (s_c + s_2)``; in parallel coupling the
   cushion and tissue are one element and its compression is ``z1 - z2``.
 
-Their transfer functions from the road, :func:`travel_ratios`, are written
-once for any complex arithmetic (numpy or the CasADi pairs of
-:mod:`optim.physics.tree`). For a stationary Gaussian road of one-sided
-displacement PSD ``Gq(f)`` (:func:`optim.comfort.road.temporal_psd`) the r.m.s. of a
-relative displacement with transfer ``H`` is
+Their transfer functions from the road, [`travel_ratios`][optim.robust.travel.travel_ratios], are
+written once for any complex arithmetic (numpy or the CasADi pairs of
+[`optim.physics.tree`][optim.physics.tree]). For a stationary Gaussian road of one-sided
+displacement PSD ``Gq(f)`` ([`optim.comfort.road.temporal_psd`][optim.comfort.road.temporal_psd])
+the r.m.s. of a relative displacement with transfer ``H`` is
 
     sigma^2 = int |H(f)|^2 Gq(f) df
 
-over the road's band (ISO 8608 0.011-2.83 cycles/m at the speed, capped at
-80 Hz like the comfort integral), by the trapezoidal rule on the comfort
-objective's own grid (:meth:`optim.problem.objectives.Objective.quadrature`). A
-Gaussian travel exceeds ``3 sigma`` 0.27 % of the time: the design rule is
-``3 sigma <= stroke / 2`` (the travel is measured from the static
-equilibrium, which sits mid-stroke).
-"""
+over the road's band (ISO 8608 0.011-2.83 cycles/m at the speed, capped at 80 Hz like the comfort
+integral), by the trapezoidal rule on the comfort objective's own grid
+([`optim.problem.objectives.Objective.quadrature`][optim.problem.objectives.Objective.quadrature]).
+A Gaussian travel exceeds ``3 sigma`` 0.27 % of the time: the design rule is ``3 sigma <= stroke /
+2`` (the travel is measured from the static equilibrium, which sits mid-stroke)."""
 
 from __future__ import annotations
 
@@ -40,7 +38,8 @@ from optim.problem.objectives import Objective
 
 __all__ = ["travel_ratios", "travel_weights", "travel_rms", "TRAVEL_NAMES"]
 
-#: The two relative displacements, in the order :func:`travel_ratios` returns them.
+#: The two relative displacements, in the order [`travel_ratios`][optim.robust.travel.travel_ratios]
+#: returns them.
 TRAVEL_NAMES: tuple[str, ...] = ("suspension", "cushion")
 
 _SEAT, _PELVIS = DOF_NAMES.index("seat"), DOF_NAMES.index("pelvis")
@@ -54,7 +53,7 @@ def travel_ratios(
     Parameters
     ----------
     z : sequence
-        ``Z_i / Z0`` of DOFs 1..7 (:func:`optim.physics.tree.ratios`).
+        ``Z_i / Z0`` of DOFs 1..7 ([`optim.physics.tree.ratios`][optim.physics.tree.ratios]).
     P : mapping
         The model parameters (numbers, arrays or symbols).
     w : angular frequency, rad/s
@@ -80,7 +79,7 @@ def travel_weights(
 
     On the comfort objective's grid (its road band at its speed), or on a
     given increasing grid ``f`` (zero outside the band): trapezoidal
-    weights (:meth:`~optim.problem.objectives.Objective.trapezoid_on`) times the
+    weights ([`trapezoid_on`][optim.problem.objectives.Objective.trapezoid_on]) times the
     road displacement PSD of its class and speed.
     """
     f = objective.quadrature()[0] if f is None else np.asarray(f, dtype=float)

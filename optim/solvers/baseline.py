@@ -1,8 +1,8 @@
 """A reference global optimiser for checking the NLP: scipy's differential
-evolution on the same :class:`~optim.problem.design_problem.DesignProblem`.
+evolution on the same [`DesignProblem`][optim.problem.design_problem.DesignProblem].
 
 Each generation is one batched evaluation
-(:meth:`~optim.problem.design_problem.DesignProblem.screen`) of the same objective and
+([`screen`][optim.problem.design_problem.DesignProblem.screen]) of the same objective and
 constraints. The band peak is taken on a dense log grid (600 points by
 default) during the search, which can only under-estimate the true peak;
 the final design is then evaluated exactly (refined band peak), so comparing

@@ -1,22 +1,22 @@
 """One entry point for every optimisation method, shared by the CLI and the API.
 
 ``optimise(problem, method)`` with ``method`` in {"nlp", "ga", "rsm-qp",
-"taguchi"} returns a :class:`~optim.problem.result.SolveResult`:
+"taguchi"} returns a [`SolveResult`][optim.problem.result.SolveResult]:
 
-* ``nlp``: :func:`optim.solvers.nlp.solve_nlp` (CasADi/IPOPT, multistart);
-* ``ga``: :func:`optim.solvers.ga.solve_ga` (pymoo);
+* ``nlp``: [`optim.solvers.nlp.solve_nlp`][optim.solvers.nlp.solve_nlp] (CasADi/IPOPT, multistart);
+* ``ga``: [`optim.solvers.ga.solve_ga`][optim.solvers.ga.solve_ga] (pymoo);
 * ``rsm-qp``: a rotatable CCD over the free variables (axial points on the
   bounds) evaluated on the model, a quadratic fit, and its optimum by
-  :func:`optim.solvers.qp.optimise_surface`, confirmed on the model;
+  [`optim.solvers.qp.optimise_surface`][optim.solvers.qp.optimise_surface], confirmed on the model;
 * ``taguchi``: a two-level orthogonal array (L4, L8, L12 or L16 by the
   number of free variables) at the bounds, the better of its best run and
   its predicted optimum, confirmed on the model.
 
 ``rsm-qp`` and ``taguchi`` run their experiments over the problem's bounds,
 except that a free variable left at its default bounds
-(:data:`~optim.problem.constraints.DEFAULT_BOUNDS`, wide enough that some corners
+([`DEFAULT_BOUNDS`][optim.problem.constraints.DEFAULT_BOUNDS], wide enough that some corners
 snap through) takes the study's region
-(:data:`~optim.problem.constraints.STUDY_REGION`), where every run can be built;
+([`STUDY_REGION`][optim.problem.constraints.STUDY_REGION]), where every run can be built;
 ``stats["region"]`` says which bounds were used.
 
 Each result's constraint table uses the problem's constraints, so a method
@@ -121,8 +121,9 @@ def optimise(
 
 
 def experiment_region(problem: DesignProblem) -> dict[str, tuple[float, float]]:
-    """Bounds of the ``rsm-qp`` and ``taguchi`` experiments: the problem's,
-    with :data:`STUDY_REGION` for free variables left at their defaults."""
+    """Bounds of the ``rsm-qp`` and ``taguchi`` experiments: the problem's, with
+    [`STUDY_REGION`][optim.problem.constraints.STUDY_REGION] for free variables left at their
+    defaults."""
     return {
         n: (
             STUDY_REGION[n]

@@ -1,15 +1,14 @@
 """Genetic-algorithm baselines (pymoo), on the same problems as the NLPs.
 
-Same scaled variables, objective and constraints as :mod:`optim.solvers.nlp`
-(through :class:`~optim.problem.design_problem.DesignProblem`, or a
-:class:`~optim.robust.problem.RobustProblem`, which offers the same interface);
+Same scaled variables, objective and constraints as [`optim.solvers.nlp`][optim.solvers.nlp]
+(through [`DesignProblem`][optim.problem.design_problem.DesignProblem], or a
+[`RobustProblem`][optim.robust.problem.RobustProblem], which offers the same interface);
 pymoo's GA ranks feasible designs before infeasible ones (feasibility first)
 and is seeded, so a run is reproducible.
 
-:func:`solve_nsga2` runs pymoo's NSGA-II on the comfort-travel trade-off of
-a robust problem (:meth:`~optim.robust.problem.RobustProblem.pareto_values`), the
-baseline of the epsilon-constraint sweep of :mod:`optim.robust.pareto`.
-"""
+[`solve_nsga2`][optim.solvers.ga.solve_nsga2] runs pymoo's NSGA-II on the comfort-travel trade-off
+of a robust problem ([`pareto_values`][optim.robust.problem.RobustProblem.pareto_values]), the
+baseline of the epsilon-constraint sweep of [`optim.robust.pareto`][optim.robust.pareto]."""
 
 from __future__ import annotations
 
@@ -38,9 +37,9 @@ class _Described(Protocol):
 
 
 class _GAProblem(Protocol):
-    """What :func:`solve_ga` uses of a problem: the interface
-    :class:`~optim.problem.design_problem.DesignProblem` and
-    :class:`~optim.robust.problem.RobustProblem` share."""
+    """What [`solve_ga`][optim.solvers.ga.solve_ga] uses of a problem: the interface
+    [`DesignProblem`][optim.problem.design_problem.DesignProblem] and
+    [`RobustProblem`][optim.robust.problem.RobustProblem] share."""
 
     @property
     def free(self) -> tuple[str, ...]: ...

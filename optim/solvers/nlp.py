@@ -9,7 +9,7 @@ the band-peak objective an epigraph variable ``s``:
     min s  s.t.  |T(f_i)|^2 <= s  on a log grid over the band (+ refined peaks)
 
 The frequency response is the model's tree recursion in real arithmetic
-(:mod:`optim.physics.tree`), one SX function per frequency mapped over the grid;
+([`optim.physics.tree`][optim.physics.tree]), one SX function per frequency mapped over the grid;
 CasADi differentiates it exactly. After each solve the true band peak of the
 solution is refined on the exact model; if it exceeds the epigraph it is
 added to the grid and the NLP is re-solved (an exchange method), so the
@@ -17,7 +17,7 @@ optimum is the band peak, not a grid artefact.
 
 Global phase. Before IPOPT, a seeded scrambled Sobol sample of the scaled
 design space (2,048 designs by default) is evaluated in one batch with the
-numpy model (:meth:`~optim.problem.design_problem.DesignProblem.screen`: the same
+numpy model ([`screen`][optim.problem.design_problem.DesignProblem.screen]: the same
 objective, for the band peak on its grid, and the shared constraints). The
 best feasible designs that lie in *distinct* regions (at least
 ``separation`` apart in scaled variables, root-mean-square over the free
@@ -104,7 +104,8 @@ _G_SHARED = 3
 
 
 def casadi_namespace() -> SimpleNamespace:
-    """CasADi's elementary functions under the names of :data:`optim.numerics.NUMPY`."""
+    """CasADi's elementary functions under the names of
+    [`optim.numerics.NUMPY`][optim.numerics.NUMPY]."""
     import casadi as ca
 
     return SimpleNamespace(
@@ -159,8 +160,9 @@ def converged(results: Sequence[Any], tolerance: float) -> list[Any]:
 
 
 def start_records(results: Sequence[Any]) -> list[dict[str, Any]]:
-    """Each start's origin, local optimum and cost (:data:`START_FIELDS`), the
-    ``stats["starts"]`` of the design NLP and of the robust NLP."""
+    """Each start's origin, local optimum and cost
+    ([`START_FIELDS`][optim.solvers.nlp.START_FIELDS]), the ``stats["starts"]`` of the design NLP
+    and of the robust NLP."""
     return [{k: getattr(r, k) for k in START_FIELDS} for r in results]
 
 
@@ -200,10 +202,10 @@ def stop_callback(ca: Any, nx: int, ng: int, np_: int) -> Any:
 def distinct_starts(
     S: np.ndarray, f: np.ndarray, G: np.ndarray, basins: int, separation: float = DEFAULT_SEPARATION
 ) -> tuple[list[int], dict[str, Any]]:
-    """Indices of the best feasible screened designs at least ``separation``
-    apart (root-mean-square distance in scaled variables), best first; the
-    least-violating ones when none is feasible. The start selection of the
-    global phase, shared by :class:`DesignNLP` and :mod:`optim.robust.nlp`.
+    """Indices of the best feasible screened designs at least ``separation`` apart (root-mean-square
+    distance in scaled variables), best first; the least-violating ones when none is feasible. The
+    start selection of the global phase, shared by [`DesignNLP`][optim.solvers.nlp.DesignNLP] and
+    [`optim.robust.nlp`][optim.robust.nlp].
 
     Parameters
     ----------
@@ -318,7 +320,8 @@ def distinct_optima(objectives: list[float], rtol: float = 1e-6) -> list[dict[st
 
 
 class DesignNLP:
-    """The CasADi/IPOPT design NLP of a :class:`~optim.problem.design_problem.DesignProblem`.
+    """The CasADi/IPOPT design NLP of a
+    [`DesignProblem`][optim.problem.design_problem.DesignProblem].
 
     Parameters
     ----------
@@ -442,7 +445,8 @@ class DesignNLP:
 
     def _parameters(self, xd: dict[str, Any], alpha: Any, xp: Any) -> dict[str, Any]:
         """7-DOF parameters with k1, c1, k2c, c2c as expressions of the design
-        (:func:`optim.physics.design.component_parameters`, the numpy path's own)."""
+        ([`optim.physics.design.component_parameters`][optim.physics.design.component_parameters],
+        the numpy path's own)."""
         pre = self.problem.preset
         P = {n: getattr(pre.parameters, n) for n in SystemParameters.numeric_fields()}
         P.update(component_parameters(xd, alpha, pre, xp))
@@ -482,11 +486,10 @@ class DesignNLP:
     ) -> tuple[np.ndarray, dict[str, Any]]:
         """Starts from a screened space-filling sample.
 
-        Evaluates a scrambled Sobol sample (``size`` rounded up to a power of
-        two, seeded) with :meth:`DesignProblem.screen` and keeps the best
-        feasible designs at least ``separation`` apart (root-mean-square
-        distance in scaled variables), best first. Without a feasible design
-        the least-violating ones are kept instead.
+        Evaluates a scrambled Sobol sample (``size`` rounded up to a power of two, seeded) with
+        [`DesignProblem.screen`][optim.problem.design_problem.DesignProblem.screen] and keeps the
+        best feasible designs at least ``separation`` apart (root-mean-square distance in scaled
+        variables), best first. Without a feasible design the least-violating ones are kept instead.
 
         Returns
         -------
@@ -851,13 +854,11 @@ def solve_nlp(
 ) -> SolveResult:
     """Solve the NLP of ``problem``: global phase, then seeded multistart.
 
-    See :meth:`DesignNLP.solve` for the parameters. Solvers are cached per
-    problem shape (preset, objective, constraint settings, free variables,
-    IPOPT options): bounds and fixed values are NLP parameters, so a cached
-    solver serves any of them. A lock serialises concurrent solves of one
-    cached solver; the time spent waiting for it counts against
-    ``time_limit`` and is reported as ``stats["lock_wait"]``.
-    """
+    See [`DesignNLP.solve`][optim.solvers.nlp.DesignNLP.solve] for the parameters. Solvers are
+    cached per problem shape (preset, objective, constraint settings, free variables, IPOPT
+    options): bounds and fixed values are NLP parameters, so a cached solver serves any of them. A
+    lock serialises concurrent solves of one cached solver; the time spent waiting for it counts
+    against ``time_limit`` and is reported as ``stats["lock_wait"]``."""
     t0 = time.perf_counter()
     opts = dict(ipopt_options or {})
     key = (

@@ -52,7 +52,7 @@ class QuadraticProgram:
 
 @dataclass(frozen=True, slots=True)
 class QPSolution:
-    """Optimum of a :class:`QuadraticProgram`.
+    """Optimum of a [`QuadraticProgram`][optim.solvers.qp.QuadraticProgram].
 
     Attributes
     ----------
@@ -246,7 +246,7 @@ def optimise_surface(
     Parameters
     ----------
     surface : ResponseSurface
-        Fitted, with a :class:`~optim.doe.designs.DesignSpace` for actual units.
+        Fitted, with a [`DesignSpace`][optim.doe.designs.DesignSpace] for actual units.
     maximise : bool
     box : float or sequence of (low, high)
         Coded box: ``+-box`` on every factor (default +-1) or explicit bounds.
