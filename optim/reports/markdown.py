@@ -8,9 +8,9 @@ marker comments::
     ...generated...
     <!-- seatopt:methods:end -->
 
-``seatopt study --markdown README.md`` rewrites those sections in place;
-``--check`` only reports whether they are current, and a test fails when the
-README differs from what the program prints. Nothing that varies from run to
+``seatopt study --output-dir '' --markdown docs/fidelity.md`` rewrites those
+sections in place; ``--check`` only reports whether they are current, and a test
+fails when the page differs from what the program prints. Nothing that varies from run to
 run (wall times, plot paths) is written.
 """
 
@@ -36,7 +36,7 @@ from optim.reports.study import (
 
 __all__ = ["SECTIONS", "study_sections", "fill_sections", "stale_sections"]
 
-#: Names of the generated sections, in README order.
+#: Names of the generated sections, in the order of the fidelity page.
 SECTIONS: tuple[str, ...] = ("fidelity", "directional", "rsm", "taguchi", "methods", "comfort")
 
 _MARK = "<!-- seatopt:{name}:{end} -->"

@@ -1,4 +1,4 @@
-"""The README's generated sections are what the program prints (optim.reports.markdown)."""
+"""The generated tables of docs/fidelity.md are what the program prints (optim.reports.markdown)."""
 
 import difflib
 from pathlib import Path
@@ -9,12 +9,13 @@ from optim import InvalidInputError
 from optim.reports.markdown import SECTIONS, fill_sections, stale_sections, study_sections
 from optim.reports.study import run_study
 
-README = Path(__file__).resolve().parents[1] / "README.md"
+ROOT = Path(__file__).resolve().parents[1]
+FIDELITY = ROOT / "docs" / "fidelity.md"
 
 
 @pytest.mark.slow
-def test_readme_tables_are_what_the_study_prints():
-    text = README.read_text()
+def test_fidelity_tables_are_what_the_study_prints():
+    text = FIDELITY.read_text()
     sections = study_sections(run_study(None))
     assert set(sections) == set(SECTIONS)
     filled = fill_sections(text, sections)
@@ -22,13 +23,16 @@ def test_readme_tables_are_what_the_study_prints():
         difflib.unified_diff(
             text.splitlines(),
             filled.splitlines(),
-            "README.md",
+            "docs/fidelity.md",
             "seatopt study --markdown",
             lineterm="",
             n=1,
         )
     )
-    assert filled == text, "README.md is stale; run `seatopt study --markdown README.md`\n" + diff
+    assert filled == text, (
+        "docs/fidelity.md is stale; run "
+        "`seatopt study --output-dir '' --markdown docs/fidelity.md`\n" + diff
+    )
 
 
 def test_fill_sections_replaces_only_between_markers():
