@@ -22,8 +22,8 @@ def test_infeasible_design_is_a_clean_error(capsys):
 def test_study_runs_on_defaults(tmp_path, capsys):
     from pathlib import Path
 
-    readme = tmp_path / "README.md"
-    original = (Path(__file__).resolve().parents[1] / "README.md").read_text()
+    readme = tmp_path / "fidelity.md"  # the page with the study's generated tables
+    original = (Path(__file__).resolve().parents[1] / "docs" / "fidelity.md").read_text()
     stale = original.replace("| k | -1.925 |", "| k | -9.999 |")
     readme.write_text(stale)
     assert main(["study", "--output-dir", str(tmp_path), "--markdown", str(readme)]) == 0

@@ -146,7 +146,7 @@ def test_design_variables_are_in_the_study_order():
 
 
 def test_bounds_only_soft_basin_falls_with_the_load_margin():
-    """The quasi-zero-stiffness basin of the 4 Hz bounds-only problem (README,
+    """The quasi-zero-stiffness basin of the 4 Hz bounds-only problem (docs/fidelity.md,
     methods): 0.097 at a 1 % margin, 0.037 at 0.1 %. (With no margin the
     optimum sits on the singular QZS point itself and is not reproducible.)"""
     import dataclasses

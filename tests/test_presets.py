@@ -75,7 +75,7 @@ def _at4(design, preset):
 # lowers the 4 Hz peak; thickening t lowers it). The calibrated 4 Hz target
 # sits on the 3.98 Hz resonance, so the value is locally maximal and the sign
 # of a small step depends on its size: these checks use a 10 % reduction (5 %
-# for theta, since 90 deg snaps through) and the README tabulates the rest.
+# for theta, since 90 deg snaps through) and docs/fidelity.md tabulates the rest.
 @pytest.mark.parametrize(
     "name,factor",
     [
@@ -97,7 +97,7 @@ def test_thickening_cushion_walls_lowers_4hz(calibrated):
 
 
 def test_small_wall_thickness_step_goes_the_other_way(calibrated):
-    # Documented in the README: the 4 Hz value is locally maximal, so a 5 %
+    # Documented in docs/fidelity.md: the 4 Hz value is locally maximal, so a 5 %
     # thinner wall (softer cushion, human mode moves towards 4 Hz) raises it.
     base = _at4(TAGUCHI_RUN1, calibrated)
     thin = TAGUCHI_RUN1.replace(wall_thickness=0.0019)
@@ -114,6 +114,6 @@ def test_raising_isolator_parameters_also_lowers_4hz(calibrated):
 
 
 def test_offset_against_study_levels(calibrated):
-    """README "Fidelity": the displacement ratio sits ~21.9 dB above the study's dB."""
+    """docs/fidelity.md: the displacement ratio sits ~21.9 dB above the study's dB."""
     p1, p2 = find_peaks(calibrated.parameters, "head", band_hz=(0.5, 20.0))
     np.testing.assert_allclose([p1.level_db + 16.8276, p2.level_db + 14.1768], 21.92, atol=0.01)

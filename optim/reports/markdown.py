@@ -1,8 +1,8 @@
 """The study's results as Markdown, written into marked sections of a document.
 
-Every number in the README's fidelity, directional, RSM, Taguchi, methods and comfort tables is
-written here from a [`optim.reports.study.StudyReport`][optim.reports.study.StudyReport], between
-marker comments::
+Every number in the fidelity, directional, RSM, Taguchi, methods and comfort tables of the
+documentation's fidelity page (``docs/fidelity.md``) is written here from a
+[`StudyReport`][optim.reports.study.StudyReport], between marker comments::
 
     <!-- seatopt:methods:begin -->
     ...generated...

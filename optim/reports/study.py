@@ -17,8 +17,8 @@
 
 Each part is printed beside the study's reported values, signs and rankings
 ([`StudyReport.format`][optim.reports.study.StudyReport.format]);
-[`optim.reports.markdown`][optim.reports.markdown] writes the same results as the README's Markdown
-tables."""
+[`optim.reports.markdown`][optim.reports.markdown] writes the same results as the Markdown tables
+of the documentation's fidelity page."""
 
 from __future__ import annotations
 
@@ -384,7 +384,7 @@ class StudyReport:
             out.append(
                 "study-calibrated level offset vs study: "
                 + ", ".join(f"{o:+.2f} dB" for o in offs)
-                + " (the study's dB cannot be a displacement ratio; see README)"
+                + " (the study's dB cannot be a displacement ratio; see docs/fidelity.md)"
             )
         if self.directional:
             d = self.directional
