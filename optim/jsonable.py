@@ -1,6 +1,7 @@
 """Plain JSON values from results holding numpy numbers and arrays.
 
-Used by :func:`optim.solvers.dispatch.result_dict`, the CLI's ``--json`` files
+Used by [`optim.solvers.dispatch.result_dict()`][optim.solvers.dispatch.result_dict], the CLI's
+``--json`` files
 and the service's robust and Pareto responses.
 """
 

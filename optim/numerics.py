@@ -1,9 +1,9 @@
 """Elementary functions for formulas written once for numpy and CasADi.
 
 Component and constraint formulas take a ``xp`` namespace so the same code
-evaluates numbers (:data:`NUMPY`, the default) or builds CasADi expressions
-(:func:`optim.solvers.multistart.casadi_namespace`; CasADi is imported only in
-:mod:`optim.solvers.multistart`).
+evaluates numbers ([`NUMPY`][optim.numerics.NUMPY], the default) or builds CasADi
+expressions ([`casadi_namespace`][optim.solvers.multistart.casadi_namespace]; CasADi is
+imported only in [`optim.solvers.multistart`][optim.solvers.multistart]).
 """
 
 from __future__ import annotations

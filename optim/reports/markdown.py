@@ -1,16 +1,16 @@
 """The study's results as Markdown, written into marked sections of a document.
 
-Every number in the README's fidelity, directional, RSM, Taguchi, methods and
-comfort tables is written here from a :class:`optim.reports.study.StudyReport`, between
-marker comments::
+Every number in the fidelity, directional, RSM, Taguchi, methods and comfort tables of the
+documentation's fidelity page (``docs/fidelity.md``) is written here from a
+[`StudyReport`][optim.reports.study.StudyReport], between marker comments::
 
     <!-- seatopt:methods:begin -->
     ...generated...
     <!-- seatopt:methods:end -->
 
-``seatopt study --markdown README.md`` rewrites those sections in place;
-``--check`` only reports whether they are current, and a test fails when the
-README differs from what the program prints. Nothing that varies from run to
+``seatopt study --output-dir '' --markdown docs/fidelity.md`` rewrites those
+sections in place; ``--check`` only reports whether they are current, and a test
+fails when the page differs from what the program prints. Nothing that varies from run to
 run (wall times, plot paths) is written.
 """
 
@@ -36,7 +36,7 @@ from optim.reports.study import (
 
 __all__ = ["SECTIONS", "study_sections", "fill_sections", "stale_sections"]
 
-#: Names of the generated sections, in README order.
+#: Names of the generated sections, in the order of the fidelity page.
 SECTIONS: tuple[str, ...] = ("fidelity", "directional", "rsm", "taguchi", "methods", "comfort")
 
 _MARK = "<!-- seatopt:{name}:{end} -->"
@@ -303,7 +303,8 @@ _BUILDERS: dict[str, Callable[[StudyReport], list[str]]] = {
 
 
 def study_sections(report: StudyReport) -> dict[str, str]:
-    """Markdown of every section in :data:`SECTIONS`, from one study report."""
+    """Markdown of every section in [`SECTIONS`][optim.reports.markdown.SECTIONS], from one study
+    report."""
     return {name: "\n".join(_BUILDERS[name](report)) for name in SECTIONS}
 
 

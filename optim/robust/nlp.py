@@ -1,4 +1,5 @@
-"""The robust design NLP in CasADi (a CasADi-only module, like :mod:`optim.solvers.nlp`).
+"""The robust design NLP in CasADi (a CasADi-only module, like
+[`optim.solvers.nlp`][optim.solvers.nlp]).
 
 Decision variables: the free design variables scaled to [0, 1], one
 isolator equilibrium angle ``alpha_o`` per occupant (each with its own
@@ -12,26 +13,30 @@ kind one epigraph ``s_o`` per occupant, and for the worst case an epigraph
   population, weights of the mix),
 
 subject, for every occupant, to the design constraints of
-:mod:`optim.problem.constraints` with its load and mass, and, for every occupant and
+[`optim.problem.constraints`][optim.problem.constraints] with its load and mass, and, for every
+occupant and
 scenario, to ``sigmas^2 sigma^2 <= (stroke / 2)^2`` for the suspension travel
-and the cushion compression (:mod:`optim.robust.travel`). ``J^2`` and ``sigma^2``
+and the cushion compression ([`optim.robust.travel`][optim.robust.travel]). ``J^2`` and ``sigma^2``
 are weighted sums of ``|H(f)|^2`` over each scenario's road grid (the
 comfort integral and the displacement-PSD integral of
-:class:`~optim.robust.problem.RobustProblem`), so CasADi differentiates everything
+[`RobustProblem`][optim.robust.problem.RobustProblem]), so CasADi differentiates everything
 exactly: the per-frequency response is the model's tree recursion
-(:mod:`optim.physics.tree`) with k1, c1, k2c, c2c from
-:func:`optim.physics.design.component_parameters` and the occupant's scaled human
+([`optim.physics.tree`][optim.physics.tree]) with k1, c1, k2c, c2c from
+[`optim.physics.design.component_parameters()`][optim.physics.design.component_parameters] and the
+occupant's scaled human
 parameters, one SX function mapped over frequencies. For ``band_peak`` the
 epigraph holds on the objective's grid plus refined peaks (the exchange
-method of :mod:`optim.solvers.nlp`).
+method of [`optim.solvers.nlp`][optim.solvers.nlp]).
 
 Global phase: a seeded Sobol sample screened in one batched numpy pass
-(:meth:`~optim.robust.problem.RobustProblem.screen`, the same objective and
+([`screen()`][optim.robust.problem.RobustProblem.screen], the same objective and
 constraints), distinct best designs as starts
-(:func:`optim.solvers.multistart.distinct_starts`), then seeded Latin-hypercube starts.
+([`optim.solvers.multistart.distinct_starts()`][optim.solvers.multistart.distinct_starts]), then
+seeded Latin-hypercube starts.
 The stroke limits are NLP parameters, so the epsilon-constraint sweep of
-:mod:`optim.robust.pareto` reuses one solver. The multistart, the exchange
-method and the result are :class:`optim.solvers.multistart.MultistartNLP`'s,
+[`optim.robust.pareto`][optim.robust.pareto] reuses one solver. The multistart, the exchange
+method and the result are
+[`optim.solvers.multistart.MultistartNLP`][optim.solvers.multistart.MultistartNLP]'s,
 shared with the design NLP.
 """
 
@@ -67,15 +72,16 @@ ROBUST_SCREENING = 512
 
 
 class RobustNLP(MultistartNLP):
-    """The CasADi/IPOPT NLP of a :class:`~optim.robust.problem.RobustProblem`: every
+    """The CasADi/IPOPT NLP of a [`RobustProblem`][optim.robust.problem.RobustProblem]: every
     occupant and scenario in one NLP, solved by the multistart of
-    :class:`~optim.solvers.multistart.MultistartNLP` (IPOPT tolerance 1e-8, at most
+    [`MultistartNLP`][optim.solvers.multistart.MultistartNLP] (IPOPT tolerance 1e-8, at most
     500 iterations per solve unless ``ipopt_options`` say otherwise).
 
     Attributes
     ----------
     limits : (float, float) or None, m
-        The r.m.s. travel limits of the last :meth:`solve` (None: the problem's).
+        The r.m.s. travel limits of the last [`solve()`][optim.robust.nlp.RobustNLP.solve] (None:
+        the problem's).
     """
 
     problem: RobustProblem
@@ -225,16 +231,18 @@ class RobustNLP(MultistartNLP):
         Parameters
         ----------
         starts, seed, time_limit, screening, basins, progress, should_stop
-            As for :meth:`optim.solvers.nlp.DesignNLP.solve`; the screening
-            (:data:`ROBUST_SCREENING` designs by default) is done in chunks of
+            As for [`optim.solvers.nlp.DesignNLP.solve()`][optim.solvers.nlp.DesignNLP.solve]; the
+            screening
+            ([`ROBUST_SCREENING`][optim.robust.nlp.ROBUST_SCREENING] designs by default) is done in
+            chunks of
             64, and a deadline or ``should_stop`` ends it between chunks.
         initial : ndarray, optional
             Scaled starts tried first, shape (n_free,) or (k, n_free) (e.g.
             the previous point of a sweep).
         limits : (float, float), m, optional
             R.m.s. limits of the suspension travel and cushion compression
-            (default the problem's :attr:`TravelSettings.limits`); the
-            epsilon of :mod:`optim.robust.pareto`.
+            (default the problem's `TravelSettings.limits`); the
+            epsilon of [`optim.robust.pareto`][optim.robust.pareto].
         max_iterations : int, optional
             IPOPT iterations per start (default IPOPT's ``max_iter``, 500); a
             start stopped by it has status ``max_iterations``.
@@ -245,7 +253,7 @@ class RobustNLP(MultistartNLP):
             ``method="robust-nlp"``; ``objective`` the exact robust measure;
             constraints every occupant's and every travel limit;
             ``stats`` the multistart's diagnostics
-            (:meth:`~optim.solvers.multistart.MultistartNLP.empty_stats`) and
+            ([`empty_stats()`][optim.solvers.multistart.MultistartNLP.empty_stats]) and
             ``occupants``, ``scenarios``, ``measure``.
         """
         self.limits = limits
@@ -275,7 +283,8 @@ def solve_robust_nlp(
     should_stop: Callable[[], bool] | None = None,
     ipopt_options: dict[str, Any] | None = None,
 ) -> SolveResult:
-    """Solve a robust problem with :class:`RobustNLP` (see :meth:`RobustNLP.solve`).
+    """Solve a robust problem with [`RobustNLP`][optim.robust.nlp.RobustNLP] (see
+    [`RobustNLP.solve()`][optim.robust.nlp.RobustNLP.solve]).
 
     Examples
     --------

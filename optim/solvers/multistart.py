@@ -1,6 +1,7 @@
 """The IPOPT multistart core shared by the design NLP and the robust NLP.
 
-Both NLPs (:class:`optim.solvers.nlp.DesignNLP`, :class:`optim.robust.nlp.RobustNLP`)
+Both NLPs ([`optim.solvers.nlp.DesignNLP`][optim.solvers.nlp.DesignNLP],
+[`optim.robust.nlp.RobustNLP`][optim.robust.nlp.RobustNLP])
 are CasADi problems over the free design variables scaled to [0, 1], one
 isolator equilibrium angle per occupant and epigraph variables; both are built
 once per problem shape with bounds, fixed values and frequencies as NLP
@@ -8,22 +9,27 @@ parameters, and both are solved the same way, which this module holds once:
 
 * the CasADi pieces both graphs start from: the model's tree recursion as an
   SX function of the seven design variables, the angle and the frequency
-  (:meth:`MultistartNLP.sx_response`), and the scaled MX design with its
-  static equilibrium and stable-branch rows (:meth:`MultistartNLP.mx_design`);
+  ([`MultistartNLP.sx_response()`][optim.solvers.multistart.MultistartNLP.sx_response]), and the
+  scaled MX design with its
+  static equilibrium and stable-branch rows
+  ([`MultistartNLP.mx_design()`][optim.solvers.multistart.MultistartNLP.mx_design]);
 * one IPOPT solver per shape (silent, limited-memory Hessian) with an
   intermediate callback that stops a solve within one iteration of a deadline
-  or a cancellation (:func:`stop_callback`);
+  or a cancellation ([`stop_callback()`][optim.solvers.multistart.stop_callback]);
 * the global phase: a seeded scrambled Sobol sample screened with the numpy
   model, the best feasible designs in distinct regions as starts
-  (:func:`distinct_starts`), then seeded Latin-hypercube starts;
+  ([`distinct_starts()`][optim.solvers.multistart.distinct_starts]), then seeded Latin-hypercube
+  starts;
 * one local solve: IPOPT, then for the band-peak objective the exchange
   method (refine the true band peak on the exact model, add it to the grid
   when the epigraph missed it, re-solve warm-started, at most
-  :data:`REFINE_SLOTS` times);
-* the result: the best converged start (:func:`converged`), else the
+  [`REFINE_SLOTS`][optim.solvers.multistart.REFINE_SLOTS] times);
+* the result: the best converged start ([`converged()`][optim.solvers.multistart.converged]), else
+the
   least-violating one, with the same diagnostics (``stats``) for both NLPs.
 
-A subclass builds its graph in ``_build`` (calling :meth:`MultistartNLP.ipopt`)
+A subclass builds its graph in ``_build`` (calling
+[`MultistartNLP.ipopt()`][optim.solvers.multistart.MultistartNLP.ipopt])
 and supplies its starting point, its parameter vector, its missed band peaks
 and its constraint rows.
 """
@@ -105,7 +111,7 @@ class LocalSolve:
     origin : {"initial", "screening", "hypercube"}
         Where the start came from.
     status : str
-        The :class:`~optim.problem.result.SolveResult` status of this start.
+        The [`SolveResult`][optim.problem.result.SolveResult] status of this start.
     objective : float or None
         The exact objective of the design reached (None where it is undefined).
     u : ndarray, shape (n_free,)
@@ -149,7 +155,8 @@ START_FIELDS = (
 
 
 def casadi_namespace() -> SimpleNamespace:
-    """CasADi's elementary functions under the names of :data:`optim.numerics.NUMPY`."""
+    """CasADi's elementary functions under the names of
+    [`optim.numerics.NUMPY`][optim.numerics.NUMPY]."""
     import casadi as ca
 
     return SimpleNamespace(
@@ -177,7 +184,8 @@ def converged(results: Sequence[Any], tolerance: float) -> list[Any]:
 
 
 def start_records(results: Sequence[Any]) -> list[dict[str, Any]]:
-    """Each start's origin, local optimum and cost (:data:`START_FIELDS`), the
+    """Each start's origin, local optimum and cost
+    ([`START_FIELDS`][optim.solvers.multistart.START_FIELDS]), the
     ``stats["starts"]`` of the design NLP and of the robust NLP."""
     return [{k: getattr(r, k) for k in START_FIELDS} for r in results]
 
@@ -189,7 +197,7 @@ def stop_callback(ca: Any, nx: int, ng: int, np_: int) -> Any:
     Parameters
     ----------
     ca : module
-        :mod:`casadi`.
+        `casadi`.
     nx, ng, np_ : int
         Sizes of the NLP's variables, constraints and parameters.
     """
@@ -398,9 +406,10 @@ def _violated_message(least: LocalSolve, violated: list[str], shown: int | None)
 class MultistartNLP:
     """A CasADi/IPOPT NLP of a design problem, solved from seeded multistarts.
 
-    The base of :class:`~optim.solvers.nlp.DesignNLP` and
-    :class:`~optim.robust.nlp.RobustNLP`. A subclass sets the class attributes,
-    builds its graph in ``_build`` (ending with :meth:`ipopt`) and supplies
+    The base of [`DesignNLP`][optim.solvers.nlp.DesignNLP] and
+    [`RobustNLP`][optim.robust.nlp.RobustNLP]. A subclass sets the class attributes,
+    builds its graph in ``_build`` (ending with
+    [`ipopt()`][optim.solvers.multistart.MultistartNLP.ipopt]) and supplies
     ``_x0`` (the starting point of a scaled design), ``_pvec`` (the parameter
     vector), ``_missed_peaks`` (the exchange step) and ``_rows`` (the
     constraint rows of a design).
@@ -409,7 +418,8 @@ class MultistartNLP:
     ----------
     problem : DesignProblem or RobustProblem
     ipopt_options : dict, optional
-        Overrides of the IPOPT options (:attr:`ipopt_defaults`); a name
+        Overrides of the IPOPT options
+        ([`ipopt_defaults`][optim.solvers.multistart.MultistartNLP.ipopt_defaults]); a name
         without the ``ipopt.`` prefix is an IPOPT option.
 
     Attributes
@@ -418,7 +428,7 @@ class MultistartNLP:
         The problem; a solver built for one problem serves any problem of the
         same shape (bounds, fixed values and frequencies are NLP parameters).
     solver : casadi.Function
-        The IPOPT ``nlpsol`` (after :meth:`ipopt`).
+        The IPOPT ``nlpsol`` (after [`ipopt()`][optim.solvers.multistart.MultistartNLP.ipopt]).
     last_screened : ndarray, shape (m, n_free)
         The screened starts of the last solve.
     """
@@ -482,8 +492,8 @@ class MultistartNLP:
             ``x`` (7 design variables), ``alpha`` (rad) and ``f`` (Hz), the
             symbols; ``P`` the 7-DOF parameters with k1, c1, k2c, c2c as
             expressions of the design
-            (:func:`optim.physics.design.component_parameters`, the numpy path's
-            own); ``w`` (rad/s), ``z`` the road ratios and ``mag2`` the
+            ([`component_parameters()`][optim.physics.design.component_parameters],
+            the numpy path's own); ``w`` (rad/s), ``z`` the road ratios and ``mag2`` the
             objective's ``|T|^2`` (the DOF over road or floor).
         """
         ca = self.ca
@@ -547,7 +557,7 @@ class MultistartNLP:
         )
 
     def ipopt(self, name: str, x: Any, f: Any, g: Any, p: Any) -> None:
-        """Build :attr:`solver`, the IPOPT solver of ``min f(x; p) s.t. g(x; p)``
+        """Build `solver`, the IPOPT solver of ``min f(x; p) s.t. g(x; p)``
         (equality rows first, then ``<= 0``), silent, with the stop callback."""
         self._ng = int(g.shape[0])
         self._stop = stop_callback(self.ca, int(x.shape[0]), self._ng, int(p.shape[0]))
@@ -598,10 +608,12 @@ class MultistartNLP:
         Evaluates a scrambled Sobol sample (``size`` rounded up to a power of
         two, seeded) with the problem's ``screen`` and keeps the best
         feasible designs at least ``separation`` apart (root-mean-square
-        distance in scaled variables), best first (:func:`distinct_starts`).
+        distance in scaled variables), best first
+        ([`distinct_starts()`][optim.solvers.multistart.distinct_starts]).
         Without a feasible design the least-violating ones are kept instead.
-        In batches of :attr:`screening_chunk`, a ``deadline`` (a
-        :func:`time.perf_counter` value) or ``should_stop`` returning True ends
+        In batches of [`screening_chunk`][optim.solvers.multistart.MultistartNLP.screening_chunk], a
+        ``deadline`` (a
+        `time.perf_counter()` value) or ``should_stop`` returning True ends
         the screening early (the designs screened so far are used).
 
         Returns
@@ -738,8 +750,10 @@ class MultistartNLP:
     ) -> SolveResult:
         """Global phase, then IPOPT from each start; the best feasible optimum.
 
-        The ``solve`` of both NLPs (see :meth:`optim.solvers.nlp.DesignNLP.solve`
-        and :meth:`optim.robust.nlp.RobustNLP.solve` for the parameters).
+        The ``solve`` of both NLPs (see
+        [`optim.solvers.nlp.DesignNLP.solve()`][optim.solvers.nlp.DesignNLP.solve]
+        and [`optim.robust.nlp.RobustNLP.solve()`][optim.robust.nlp.RobustNLP.solve] for the
+        parameters).
         ``initial`` is one scaled start, shape (n_free,), or several, shape
         (k, n_free), tried first; ``waited`` (s) has already been spent
         waiting for this solver and counts against ``time_limit``.
@@ -751,7 +765,7 @@ class MultistartNLP:
             ``infeasible`` with the violated constraints if no start is
             feasible; ``time_limit`` or ``cancelled`` (``success`` False, the
             best design so far) when the run was stopped. ``stats`` always
-            has the keys of :meth:`empty_stats`.
+            has the keys of [`empty_stats()`][optim.solvers.multistart.MultistartNLP.empty_stats].
 
         Raises
         ------

@@ -9,7 +9,7 @@ the band-peak objective an epigraph variable ``s``:
     min s  s.t.  |T(f_i)|^2 <= s  on a log grid over the band (+ refined peaks)
 
 The frequency response is the model's tree recursion in real arithmetic
-(:mod:`optim.physics.tree`), one SX function per frequency mapped over the grid;
+([`optim.physics.tree`][optim.physics.tree]), one SX function per frequency mapped over the grid;
 CasADi differentiates it exactly. After each solve the true band peak of the
 solution is refined on the exact model; if it exceeds the epigraph it is
 added to the grid and the NLP is re-solved (an exchange method), so the
@@ -17,7 +17,7 @@ optimum is the band peak, not a grid artefact.
 
 Global phase. Before IPOPT, a seeded scrambled Sobol sample of the scaled
 design space (2,048 designs by default) is evaluated in one batch with the
-numpy model (:meth:`~optim.problem.design_problem.DesignProblem.screen`: the same
+numpy model ([`screen()`][optim.problem.design_problem.DesignProblem.screen]: the same
 objective, for the band peak on its grid, and the shared constraints). The
 best feasible designs that lie in *distinct* regions (at least
 ``separation`` apart in scaled variables, root-mean-square over the free
@@ -30,7 +30,8 @@ bounds, fixed values and frequencies are NLP parameters, so the same solver
 serves every start and every request of that shape. Time limits and
 cancellation are checked at every IPOPT iteration (an intermediate callback),
 so a solve stops within one iteration of its deadline. The multistart, the
-exchange method and the result are :class:`optim.solvers.multistart.MultistartNLP`'s,
+exchange method and the result are
+[`optim.solvers.multistart.MultistartNLP`][optim.solvers.multistart.MultistartNLP]'s,
 shared with the robust NLP; this module builds the design's graph.
 """
 
@@ -82,9 +83,10 @@ _G_SHARED = 3
 
 
 class DesignNLP(MultistartNLP):
-    """The CasADi/IPOPT design NLP of a :class:`~optim.problem.design_problem.DesignProblem`.
+    """The CasADi/IPOPT design NLP of a
+    [`DesignProblem`][optim.problem.design_problem.DesignProblem].
 
-    Built as :class:`~optim.solvers.multistart.MultistartNLP` says (``problem``,
+    Built as [`MultistartNLP`][optim.solvers.multistart.MultistartNLP] says (``problem``,
     ``ipopt_options``); IPOPT's tolerance is 1e-10 and a solve stops after 1,000
     iterations unless ``ipopt_options`` say otherwise.
 
@@ -181,7 +183,7 @@ class DesignNLP(MultistartNLP):
 
     def start_alpha(self, u: np.ndarray) -> float:
         """The starting equilibrium angle of scaled design ``u``, rad
-        (:func:`optim.solvers.multistart.start_angle`)."""
+        ([`optim.solvers.multistart.start_angle()`][optim.solvers.multistart.start_angle])."""
         return start_angle(self.problem, self.problem.values(u))
 
     # -- one local solve --------------------------------------------------------
@@ -269,7 +271,7 @@ class DesignNLP(MultistartNLP):
             False, the best design so far) when the run was stopped. ``stats``
             always has the same keys: the screening, every start with its
             origin, the distinct optima
-            (:meth:`~optim.solvers.multistart.MultistartNLP.empty_stats`).
+            ([`empty_stats()`][optim.solvers.multistart.MultistartNLP.empty_stats]).
         """
         return self.multistart(
             *(starts, basins, screening, seed, time_limit, initial, progress, should_stop),
@@ -297,7 +299,8 @@ def solve_nlp(
 ) -> SolveResult:
     """Solve the NLP of ``problem``: global phase, then seeded multistart.
 
-    See :meth:`DesignNLP.solve` for the parameters. Solvers are cached per
+    See [`DesignNLP.solve()`][optim.solvers.nlp.DesignNLP.solve] for the parameters. Solvers are
+    cached per
     problem shape (preset, objective, constraint settings, free variables,
     IPOPT options): bounds and fixed values are NLP parameters, so a cached
     solver serves any of them. A lock serialises concurrent solves of one
