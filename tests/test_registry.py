@@ -165,3 +165,41 @@ def test_the_worker_reuses_the_plan_product():
     finally:
         experiments.build_design = real
     assert with_plan == without
+
+
+def test_the_schemas_value_lists_are_what_optim_accepts():
+    """Drift: each value list the schemas import from optim is the set optim works with."""
+    import dataclasses
+
+    import optim
+    from optim.comfort.road import class_bounds
+    from optim.problem.objectives import OBJECTIVE_KINDS, Objective
+    from optim.problem.result import STATUSES
+    from optim.solvers.dispatch import METHODS
+    from service.schemas import common
+
+    args = typing.get_args
+    # every preset name builds a preset, and nothing else does
+    assert set(args(common.PresetName)) == set(optim.PRESET_NAMES)
+    for name in args(common.PresetName):
+        assert optim.get_preset(name).name == name
+    with pytest.raises(optim.InvalidInputError):
+        optim.get_preset("not-a-preset")
+    # DOF names in the model's order; design variables are the Design's fields
+    assert args(common.DofName) == optim.DOF_NAMES and len(optim.DOF_NAMES) == 7
+    assert args(common.DesignVariable) == tuple(f.name for f in dataclasses.fields(optim.Design))
+    # every road class has ISO 8608 bounds
+    assert args(common.RoadClass) == optim.ROAD_CLASSES
+    for c in args(common.RoadClass):
+        assert class_bounds(c)[0] > 0
+    assert set(args(common.ReferenceName)) == {"road", "floor"}
+    assert set(args(common.SolveStatus)) == set(STATUSES)
+    # objective kinds: each builds an Objective
+    from service.schemas.optimise import ObjectiveIn
+
+    assert set(args(ObjectiveIn.model_fields["kind"].annotation)) == set(OBJECTIVE_KINDS)
+    for kind in OBJECTIVE_KINDS:
+        assert Objective(kind=kind).kind == kind
+    from service.schemas.optimise import OptimiseRequest
+
+    assert set(args(OptimiseRequest.model_fields["method"].annotation)) == set(METHODS)
