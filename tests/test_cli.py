@@ -1,4 +1,4 @@
-from service.cli import main
+from service.cli.main import main
 
 
 def test_evaluate_prints_peaks_and_writes_plot(tmp_path, capsys):
@@ -22,8 +22,8 @@ def test_infeasible_design_is_a_clean_error(capsys):
 def test_study_runs_on_defaults(tmp_path, capsys):
     from pathlib import Path
 
-    readme = tmp_path / "README.md"
-    original = (Path(__file__).resolve().parents[1] / "README.md").read_text()
+    readme = tmp_path / "fidelity.md"  # the page with the study's generated tables
+    original = (Path(__file__).resolve().parents[1] / "docs" / "fidelity.md").read_text()
     stale = original.replace("| k | -1.925 |", "| k | -9.999 |")
     readme.write_text(stale)
     assert main(["study", "--output-dir", str(tmp_path), "--markdown", str(readme)]) == 0
@@ -99,3 +99,18 @@ def test_calibrate_prints_the_fit_to_commit(monkeypatch, capsys):
     assert main(["calibrate", "--starts", "1"]) == 0
     out = capsys.readouterr().out
     assert "STUDY_CALIBRATED_FIT = {" in out and repr(STUDY_CALIBRATED_FIT["k6"]) in out
+
+
+def test_jobs_submit_offers_every_job_kind_of_the_service(capsys):
+    import pytest
+
+    from service.cli.main import build_parser
+    from service.operations import JOB_KINDS
+
+    parser = build_parser()
+    assert {"robust", "pareto", "sweep"} <= set(JOB_KINDS)
+    for kind in JOB_KINDS:
+        assert parser.parse_args(["jobs", "submit", kind]).kind == kind
+    with pytest.raises(SystemExit):
+        parser.parse_args(["jobs", "submit", "no-such-kind"])
+    assert "invalid choice: 'no-such-kind'" in capsys.readouterr().err

@@ -258,7 +258,7 @@ def test_a_failing_dask_job_reports_problem_details(dask_jobs):
 def test_seatopt_sweep_cli_on_a_scheduler_writes_the_local_table(cluster, tmp_path, capsys):
     import json
 
-    from service.cli import main
+    from service.cli.main import main
 
     args = ["sweep", "--sampler", "sobol", "--designs", "16", "--chunk-size", "4"]
     args += ["--points", "2"]

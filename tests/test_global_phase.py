@@ -47,7 +47,7 @@ def test_casadi_and_numpy_physics_agree_to_1e12(preset):
     h = 1e-30
     for _ in range(5):
         u = rng.uniform(0.05, 0.95, 7)
-        alpha = nlp._start_alpha(u)
+        alpha = nlp.start_alpha(u)
         val, gu, ga = nlp.gradient(u, alpha)
         ref = float(np.real(_numpy_mag2(pb, u, alpha, 4.0)))
         assert val == pytest.approx(ref, rel=1e-12)
@@ -146,7 +146,7 @@ def test_design_variables_are_in_the_study_order():
 
 
 def test_bounds_only_soft_basin_falls_with_the_load_margin():
-    """The quasi-zero-stiffness basin of the 4 Hz bounds-only problem (README,
+    """The quasi-zero-stiffness basin of the 4 Hz bounds-only problem (docs/fidelity.md,
     methods): 0.097 at a 1 % margin, 0.037 at 0.1 %. (With no margin the
     optimum sits on the singular QZS point itself and is not reproducible.)"""
     import dataclasses

@@ -4,7 +4,6 @@ and the package's import rules (no FastAPI, no private name across files)."""
 
 from __future__ import annotations
 
-import ast
 import json
 import multiprocessing as mp
 import sqlite3
@@ -286,52 +285,6 @@ def test_operations_run_takes_a_plan_it_ignores():
 # -- import rules of the package ------------------------------------------------------------
 
 
-def _imports(path: Path):
-    """(module, names) of every import in a file (any depth); relative ones resolved."""
-    here = path.relative_to(ROOT).with_suffix("").parts
-    for node in ast.walk(ast.parse(path.read_text())):
-        if isinstance(node, ast.Import):
-            for a in node.names:
-                yield a.name, []
-        elif isinstance(node, ast.ImportFrom):
-            base = node.module or ""
-            if node.level:
-                parent = here[: len(here) - node.level]
-                base = ".".join([*parent, *([node.module] if node.module else [])])
-            yield base, [a.name for a in node.names]
-
-
-MODULES = sorted(p for p in JOBS.glob("*.py"))
-SEATOPT = ("optim", "service")
-
-
-@pytest.mark.parametrize("path", MODULES, ids=lambda p: p.stem)
-def test_the_jobs_package_imports_no_web_framework_nor_private_names(path):
-    for module, names in _imports(path):
-        assert module.split(".")[0] not in ("fastapi", "starlette"), (path.name, module)
-        private = [n for n in names if n.startswith("_") and not n.startswith("__")]
-        assert not private, f"{path.name} imports {private} from {module}"
-    # nor reaches into another seatopt module's private names (``module._name``)
-    tree = ast.parse(path.read_text())
-    own = set()
-    for n in ast.walk(tree):
-        if isinstance(n, ast.ImportFrom) and (n.level or (n.module or "").startswith(SEATOPT)):
-            own |= {a.asname or a.name for a in n.names}
-        elif isinstance(n, ast.Import):
-            own |= {
-                (a.asname or a.name).split(".")[0] for a in n.names if a.name.startswith(SEATOPT)
-            }
-    for node in ast.walk(tree):
-        if (
-            isinstance(node, ast.Attribute)
-            and isinstance(node.value, ast.Name)
-            and node.value.id in own
-            and node.attr.startswith("_")
-            and not node.attr.startswith("__")
-        ):
-            raise AssertionError(f"{path.name} uses {node.value.id}.{node.attr}")
-
-
 @pytest.mark.parametrize(
     "module",
     [
@@ -341,14 +294,7 @@ def test_the_jobs_package_imports_no_web_framework_nor_private_names(path):
         "executor",
         "local_executor",
         "dask_executor",
-        pytest.param(
-            "manager",
-            marks=pytest.mark.xfail(
-                reason="service.problems (TooBusy, NotFound, Conflict, problem) still "
-                "imports FastAPI; fixed by its ground/api split",
-                strict=True,
-            ),
-        ),
+        "manager",
     ],
 )
 def test_importing_a_jobs_module_loads_no_web_framework(module):

@@ -223,7 +223,7 @@ def test_workers_do_not_outlive_a_killed_server(tmp_path, servers):
 
 
 def test_cli_submits_watches_and_gets_jobs(tmp_path, servers, capsys):
-    from service.cli import main
+    from service.cli.main import main
 
     s = Server(tmp_path / "jobs.sqlite3")
     servers.append(s)

@@ -5,11 +5,12 @@ from __future__ import annotations
 import typing
 
 from service import operations
-from service.schemas import JobKind, ProgressUnit
+from service.operations.registry import JOB_SCHEMAS
+from service.schemas.jobs import ProgressUnit
 
 
 def test_every_job_kind_is_in_the_job_schemas():
-    assert set(typing.get_args(JobKind)) == set(operations.JOB_KINDS)
+    assert set(typing.get_args(JOB_SCHEMAS.kind)) == set(operations.JOB_KINDS)
     assert "chunks" in typing.get_args(ProgressUnit)
 
 

@@ -23,7 +23,7 @@ from __future__ import annotations
 
 import dataclasses
 from dataclasses import dataclass
-from typing import Any, Literal, cast
+from typing import Any, Literal, cast, get_args
 
 import numpy as np
 
@@ -31,6 +31,7 @@ from optim.errors import InvalidInputError
 from optim.validation import check_nonnegative, check_positive, check_range
 
 __all__ = [
+    "DofName",
     "DOF_NAMES",
     "FLOOR_DOF",
     "SystemParameters",
@@ -41,16 +42,10 @@ __all__ = [
     "state_space",
 ]
 
+#: Name of a degree of freedom.
+DofName = Literal["seat", "pelvis", "upper_body", "viscera", "head", "vehicle_body", "wheel"]
 #: Names of the seven degrees of freedom, index 0 is z1.
-DOF_NAMES: tuple[str, ...] = (
-    "seat",
-    "pelvis",
-    "upper_body",
-    "viscera",
-    "head",
-    "vehicle_body",
-    "wheel",
-)
+DOF_NAMES: tuple[str, ...] = get_args(DofName)
 
 #: Index of the vehicle body (the seat's floor), the ``floor`` reference.
 FLOOR_DOF: int = DOF_NAMES.index("vehicle_body")
@@ -69,7 +64,7 @@ def dof_index(dof: int | str) -> int:
     ----------
     dof : int or str
         Study number (1 seat ... 5 head, 6 vehicle body, 7 wheel) or one of
-        :data:`DOF_NAMES`.
+        [`DOF_NAMES`][optim.physics.model.DOF_NAMES].
 
     Raises
     ------
@@ -265,13 +260,12 @@ def assemble(params: SystemParameters) -> Matrices:
 class StateSpace:
     """Continuous state-space model ``x' = A x + B u`` of the road input.
 
-    The state is ``[z1..z7, v1..v7 - (M^-1 G)_i z0, zc]``: positions, velocities
-    shifted by the feed-through of the tyre damper (so the model is proper in
-    ``u = z0``), and in series the interface position as a first-order state.
-    Outputs ``y = Cd x + Dd u`` are the seven displacements, then the seven
-    velocities; ``Ca x + Da u`` gives the seven accelerations except the
-    wheel's ``(c7/m7) z0'`` term, which :func:`optim.physics.timedomain.simulate` adds.
-    """
+    The state is ``[z1..z7, v1..v7 - (M^-1 G)_i z0, zc]``: positions, velocities shifted by the
+    feed-through of the tyre damper (so the model is proper in ``u = z0``), and in series the
+    interface position as a first-order state. Outputs ``y = Cd x + Dd u`` are the seven
+    displacements, then the seven velocities; ``Ca x + Da u`` gives the seven accelerations except
+    the wheel's ``(c7/m7) z0'`` term, which
+    [`optim.physics.timedomain.simulate`][optim.physics.timedomain.simulate] adds."""
 
     A: np.ndarray
     B: np.ndarray

@@ -1,22 +1,22 @@
 """One entry point for every optimisation method, shared by the CLI and the API.
 
 ``optimise(problem, method)`` with ``method`` in {"nlp", "ga", "rsm-qp",
-"taguchi"} returns a :class:`~optim.problem.result.SolveResult`:
+"taguchi"} returns a [`SolveResult`][optim.problem.result.SolveResult]:
 
-* ``nlp``: :func:`optim.solvers.nlp.solve_nlp` (CasADi/IPOPT, multistart);
-* ``ga``: :func:`optim.solvers.ga.solve_ga` (pymoo);
+* ``nlp``: [`optim.solvers.nlp.solve_nlp`][optim.solvers.nlp.solve_nlp] (CasADi/IPOPT, multistart);
+* ``ga``: [`optim.solvers.ga.solve_ga`][optim.solvers.ga.solve_ga] (pymoo);
 * ``rsm-qp``: a rotatable CCD over the free variables (axial points on the
   bounds) evaluated on the model, a quadratic fit, and its optimum by
-  :func:`optim.solvers.qp.optimise_surface`, confirmed on the model;
+  [`optim.solvers.qp.optimise_surface`][optim.solvers.qp.optimise_surface], confirmed on the model;
 * ``taguchi``: a two-level orthogonal array (L4, L8, L12 or L16 by the
   number of free variables) at the bounds, the better of its best run and
   its predicted optimum, confirmed on the model.
 
 ``rsm-qp`` and ``taguchi`` run their experiments over the problem's bounds,
 except that a free variable left at its default bounds
-(:data:`~optim.problem.constraints.DEFAULT_BOUNDS`, wide enough that some corners
+([`DEFAULT_BOUNDS`][optim.problem.constraints.DEFAULT_BOUNDS], wide enough that some corners
 snap through) takes the study's region
-(:data:`~optim.problem.constraints.STUDY_REGION`), where every run can be built;
+([`STUDY_REGION`][optim.problem.constraints.STUDY_REGION]), where every run can be built;
 ``stats["region"]`` says which bounds were used.
 
 Each result's constraint table uses the problem's constraints, so a method
@@ -27,13 +27,14 @@ from __future__ import annotations
 
 import time
 from collections.abc import Callable
-from typing import Any, Literal
+from typing import Any, Literal, get_args
 
 import numpy as np
 
 from optim.doe.designs import DesignSpace, Factor, assign_levels
 from optim.doe.experiments import build_design, rsm_on_model, taguchi_on_model
 from optim.errors import InvalidInputError
+from optim.jsonable import jsonable
 from optim.problem.constraints import DEFAULT_BOUNDS, STUDY_REGION, ConstraintRow
 from optim.problem.design_problem import DesignProblem
 from optim.problem.result import SolveResult
@@ -41,10 +42,12 @@ from optim.solvers.ga import solve_ga
 from optim.solvers.nlp import DEFAULT_BASINS, DEFAULT_SCREENING, DEFAULT_STARTS, solve_nlp
 from optim.solvers.qp import optimise_surface
 
-__all__ = ["METHODS", "optimise", "experiment_region", "result_dict"]
+__all__ = ["Method", "METHODS", "optimise", "experiment_region", "result_dict"]
 
 Method = Literal["nlp", "ga", "rsm-qp", "taguchi"]
-METHODS: tuple[str, ...] = ("nlp", "ga", "rsm-qp", "taguchi")
+#: Name of an optimisation method.
+Method = Literal["nlp", "ga", "rsm-qp", "taguchi"]
+METHODS: tuple[str, ...] = get_args(Method)
 
 
 def optimise(
@@ -121,8 +124,9 @@ def optimise(
 
 
 def experiment_region(problem: DesignProblem) -> dict[str, tuple[float, float]]:
-    """Bounds of the ``rsm-qp`` and ``taguchi`` experiments: the problem's,
-    with :data:`STUDY_REGION` for free variables left at their defaults."""
+    """Bounds of the ``rsm-qp`` and ``taguchi`` experiments: the problem's, with
+    [`STUDY_REGION`][optim.problem.constraints.STUDY_REGION] for free variables left at their
+    defaults."""
     return {
         n: (
             STUDY_REGION[n]
@@ -293,24 +297,9 @@ def _taguchi(problem: DesignProblem, region: dict[str, tuple[float, float]]) -> 
     )
 
 
-def _jsonable(v: Any) -> Any:
-    """Numbers and containers as plain JSON values (NaN/inf -> None)."""
-    if isinstance(v, dict):
-        return {str(k): _jsonable(x) for k, x in v.items()}
-    if isinstance(v, (list, tuple)):
-        return [_jsonable(x) for x in v]
-    if isinstance(v, (np.floating, float)):
-        return float(v) if np.isfinite(v) else None
-    if isinstance(v, np.integer):
-        return int(v)
-    if isinstance(v, np.ndarray):
-        return _jsonable(v.tolist())
-    return v
-
-
 def result_dict(res: SolveResult) -> dict[str, Any]:
     """A SolveResult as a JSON-ready dict."""
-    return _jsonable(
+    return jsonable(
         {
             "method": res.method,
             "status": res.status,
