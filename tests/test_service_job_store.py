@@ -22,7 +22,6 @@ from service.jobs.sqlite_store import SqliteJobStore
 from service.jobs.store import JobHeader, JobRecord
 
 ROOT = Path(__file__).resolve().parents[1]
-JOBS = ROOT / "service" / "jobs"
 
 #: The job table exactly as seatopt 0.1.0 created it (``service/jobs.py``'s
 #: ``_SCHEMA``), copied literally: the fixture of the compatibility test.
