@@ -11,7 +11,8 @@ Complex division is ``a conj(b) / |b|^2``, one real division where numpy's scale
 takes two; the two agree to a few ulp while ``|b|^2`` neither overflows nor underflows, which holds
 for every parameter set [`SystemParameters`][optim.physics.model.SystemParameters] accepts and every
 angular frequency below 1e70 rad/s ([`optim.physics.compiled`][optim.physics.compiled] sends higher
-ones to numpy). Divisions are most of a point's cost. ``tests/test_compiled.py`` holds the kernel to
+ones to numpy). Divisions are most of a point's cost. ``tests/optim/physics/test_compiled.py`` holds
+the kernel to
 the numpy recursion to 1e-12 relative on random parameter sets.
 
 Per point (design, frequency) the kernel writes the seven road ratios ``Z_i / Z0`` (the floor ratios

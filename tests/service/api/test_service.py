@@ -9,7 +9,7 @@ from fastapi.testclient import TestClient
 import optim
 from service.app import create_app
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[3]
 RUN1 = optim.TAGUCHI_RUN1.as_dict()
 
 

@@ -21,7 +21,7 @@ from service.jobs.manager import JobManager
 from service.jobs.sqlite_store import SqliteJobStore
 from service.jobs.store import JobHeader, JobRecord
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[3]
 
 #: The job table exactly as seatopt 0.1.0 created it (``service/jobs.py``'s
 #: ``_SCHEMA``), copied literally: the fixture of the compatibility test.

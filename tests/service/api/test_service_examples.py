@@ -25,7 +25,7 @@ from service.api import examples
 from service.app import create_app
 from service.config import Settings
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[3]
 
 
 @pytest.fixture(scope="module")

@@ -6,7 +6,7 @@ from fastapi.testclient import TestClient
 
 from optim.reports.study import STUDY_RSM_BOUNDS, TAGUCHI_LEVELS, run_taguchi_study
 from service.app import create_app
-from tests.test_rsm import MONTGOMERY_X, MONTGOMERY_Y
+from tests.optim.doe.test_rsm import MONTGOMERY_X, MONTGOMERY_Y
 
 # 4 Hz head/road magnitude at the centre of the study's cushion space
 # (golden value of the study-calibrated preset).

@@ -21,7 +21,7 @@ from service.app import create_app
 from service.config import Settings
 from service.operations.registry import JOB_KINDS, JOB_SCHEMAS, JOBS
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[3]
 
 #: (method, path, operation id) of every operation of 0.1.0's committed spec.
 OPERATIONS_0_1_0 = {

@@ -19,7 +19,7 @@ import pytest
 
 import optim
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 OPTIM = ROOT / "optim"
 
 #: Each group of optim on a layer; a group imports only from lower ones.

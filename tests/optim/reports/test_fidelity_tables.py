@@ -9,7 +9,7 @@ from optim import InvalidInputError
 from optim.reports.markdown import SECTIONS, fill_sections, stale_sections, study_sections
 from optim.reports.study import run_study
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[3]
 FIDELITY = ROOT / "docs" / "fidelity.md"
 
 

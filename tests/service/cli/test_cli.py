@@ -23,7 +23,7 @@ def test_study_runs_on_defaults(tmp_path, capsys):
     from pathlib import Path
 
     readme = tmp_path / "fidelity.md"  # the page with the study's generated tables
-    original = (Path(__file__).resolve().parents[1] / "docs" / "fidelity.md").read_text()
+    original = (Path(__file__).resolve().parents[3] / "docs" / "fidelity.md").read_text()
     stale = original.replace("| k | -1.925 |", "| k | -9.999 |")
     readme.write_text(stale)
     assert main(["study", "--output-dir", str(tmp_path), "--markdown", str(readme)]) == 0
