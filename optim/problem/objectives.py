@@ -40,7 +40,6 @@ __all__ = [
     "screening_values",
 ]
 
-ObjectiveKind = Literal["at_frequency", "band_peak", "weighted_rms", "vdv", "a8"]
 #: Kind of an objective.
 ObjectiveKind = Literal["at_frequency", "band_peak", "weighted_rms", "vdv", "a8"]
 OBJECTIVE_KINDS: tuple[str, ...] = get_args(ObjectiveKind)

@@ -44,7 +44,6 @@ from optim.solvers.qp import optimise_surface
 
 __all__ = ["Method", "METHODS", "optimise", "experiment_region", "result_dict"]
 
-Method = Literal["nlp", "ga", "rsm-qp", "taguchi"]
 #: Name of an optimisation method.
 Method = Literal["nlp", "ga", "rsm-qp", "taguchi"]
 METHODS: tuple[str, ...] = get_args(Method)

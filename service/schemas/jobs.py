@@ -32,9 +32,13 @@ ProgressUnit = Literal["starts", "generations", "runs", "steps", "chunks"]
 
 
 class JobInBase(RequestModel):
-    """A job submission: ``kind`` and the operation's ``request``."""
+    """A job submission: ``kind`` and the operation's ``request`` (each kind's
+    ``<Title>JobIn`` narrows both)."""
 
     model_config = STRICT
+
+    kind: str = Field(description="Operation.")
+    request: BaseModel = Field(description="The operation's request body.")
 
 
 class ProgressOut(ResponseModel):
@@ -107,6 +111,16 @@ class JobSchemas:
     page: type[BaseModel]
 
 
+def _literal(value: str) -> Any:
+    """``Literal[value]`` of a value known only at run time."""
+    return Literal[value]
+
+
+def _fields(**definitions: Any) -> dict[str, Any]:
+    """Field definitions whose types are built at run time (untyped for mypy)."""
+    return definitions
+
+
 def _union(models: Sequence[type[BaseModel]]) -> Any:
     if len(models) == 1:
         return models[0]
@@ -118,7 +132,7 @@ def job_schemas(entries: Sequence[JobKindSchema]) -> JobSchemas:
     kinds = tuple(e.kind for e in entries)
     if not kinds or len(set(kinds)) != len(kinds):
         raise ValueError(f"expected distinct job kinds, got {kinds}")
-    kind_type: Any = Literal[kinds]  # type: ignore[valid-type]
+    kind_type: Any = Literal[kinds]
     summary = create_model(
         "JobSummary",
         __base__=ResponseModel,
@@ -157,7 +171,7 @@ def job_schemas(entries: Sequence[JobKindSchema]) -> JobSchemas:
                 f"{e.title}JobIn",
                 __base__=JobInBase,
                 __doc__=f"A {e.kind} job: {e.description[0].lower()}{e.description[1:]}",
-                kind=(Literal[e.kind], Field(description="Operation.")),  # type: ignore[valid-type]
+                **_fields(kind=(_literal(e.kind), Field(description="Operation."))),
                 request=(e.request, request_field),
             )
         )
@@ -166,14 +180,16 @@ def job_schemas(entries: Sequence[JobKindSchema]) -> JobSchemas:
                 f"{e.title}Job",
                 __base__=summary,
                 __doc__=f"A {e.kind} job with its request, result and error.",
-                kind=(Literal[e.kind], Field(description="Operation.")),  # type: ignore[valid-type]
+                **_fields(
+                    kind=(_literal(e.kind), Field(description="Operation.")),
+                    result=(
+                        e.response | None,
+                        Field(description="The operation's response body, once `succeeded`."),
+                    ),
+                ),
                 request=(
                     e.request,
                     Field(description="The request as submitted, with its defaults filled in."),
-                ),
-                result=(
-                    e.response | None,
-                    Field(description="The operation's response body, once `succeeded`."),
                 ),
                 error=(
                     Problem | None,
@@ -188,7 +204,7 @@ def job_schemas(entries: Sequence[JobKindSchema]) -> JobSchemas:
         "JobPage",
         __base__=ResponseModel,
         __doc__="A page of jobs, newest first.",
-        items=(list[summary], Field(description="Jobs on this page.")),  # type: ignore[valid-type]
+        **_fields(items=(list[summary], Field(description="Jobs on this page."))),
         next_cursor=(
             str | None,
             Field(description="Pass as `cursor` for the next page; null on the last page."),

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import asyncio
-from typing import Annotated, Any, cast
+from typing import TYPE_CHECKING, Annotated, Any, cast
 
 from fastapi import APIRouter, Body, Query, Request
 from fastapi.responses import JSONResponse
@@ -23,8 +23,11 @@ router = APIRouter(tags=["jobs"])
 
 #: A job with its typed request, result and error (one model per kind, by ``kind``).
 Job = JOB_SCHEMAS.job
-#: A job submission: the kind of operation and its synchronous request body.
-JobCreate = JOB_SCHEMAS.create
+if TYPE_CHECKING:  # the union is built at run time from the registry
+    from service.schemas.jobs import JobInBase as JobCreate
+else:
+    #: A job submission: the kind of operation and its synchronous request body.
+    JobCreate = JOB_SCHEMAS.create
 #: A page of job summaries.
 JobPage = JOB_SCHEMAS.page
 
