@@ -14,11 +14,23 @@ import optim
 from service.api import examples, problems
 from service.api.deps import manager
 from service.api.limits import BodyLimit, HeavyGate, HeavyGateMiddleware
-from service.api.routes import ROUTERS
+from service.api.routes import comfort, doe, figures, jobs, meta, model, optimise, robust
 from service.config import Settings
 from service.jobs.local_executor import ProcessExecutor
 
-__all__ = ["create_app"]
+__all__ = ["ROUTERS", "create_app"]
+
+#: The routers, one per resource, in the order the spec lists them.
+ROUTERS = [
+    meta.router,
+    model.router,
+    doe.router,
+    optimise.router,
+    comfort.router,
+    robust.router,
+    jobs.router,
+    figures.router,
+]
 
 
 def _operation_id(route: APIRoute) -> str:

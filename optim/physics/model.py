@@ -150,7 +150,7 @@ class SystemParameters:
         for name in _DAMPINGS:
             v = check_nonnegative(name, getattr(self, name))
             object.__setattr__(self, name, check_range(name, v, 0.0, 1e10))
-        if self.coupling not in ("series", "parallel"):
+        if self.coupling not in get_args(Coupling):
             raise InvalidInputError(
                 f"coupling: expected 'series' or 'parallel', got {self.coupling!r}",
                 field="coupling",

@@ -27,9 +27,9 @@ from optim.validation import check_nonnegative, check_positive
 __all__ = ["TimeResponse", "simulate", "sine_input", "half_sine_bump"]
 
 #: Samples per block of the modal propagation (bounds its temporary memory).
-_BLOCK = 1 << 15
+BLOCK = 1 << 15
 #: Largest condition number of the eigenvector matrix used for the modal path.
-_MAX_MODAL_CONDITION = 1e6
+MAX_MODAL_CONDITION = 1e6
 #: Offset of the modes' input, relative to the road's peak (see
 #: [`_propagate`][optim.physics.timedomain._propagate]).
 _SUBNORMAL_GUARD = 1e-150
@@ -130,7 +130,7 @@ def _propagate(
     ``x_0 = 0`` (single input), shape (outputs, N); None when ``Ad`` is not safely
     diagonalisable."""
     lam, V = np.linalg.eig(Ad)
-    if not np.all(np.isfinite(lam)) or np.linalg.cond(V) > _MAX_MODAL_CONDITION:
+    if not np.all(np.isfinite(lam)) or np.linalg.cond(V) > MAX_MODAL_CONDITION:
         return None
     b = np.linalg.solve(V, Bd[:, 0].astype(complex))  # input of each mode
     # A real Ad has its complex modes in exactly conjugate pairs (LAPACK's real
@@ -146,11 +146,11 @@ def _propagate(
     floor = _SUBNORMAL_GUARD * float(np.max(np.abs(u)))
     y = np.empty((Cd.shape[0], u.size))
     zi = np.zeros((lam.size, 1), dtype=complex)
-    z = np.empty((lam.size, min(_BLOCK, u.size)), dtype=complex)
-    for a in range(0, u.size, _BLOCK):
+    z = np.empty((lam.size, min(BLOCK, u.size)), dtype=complex)
+    for a in range(0, u.size, BLOCK):
         if should_stop is not None and should_stop():
             raise Cancelled("the time simulation was cancelled")
-        ub = u[a : a + _BLOCK]
+        ub = u[a : a + BLOCK]
         zb = z[:, : ub.size]
         ug = ub + floor
         for i in range(lam.size):  # z_i[k+1] = lam_i z_i[k] + b_i u[k]

@@ -8,9 +8,11 @@ import json
 import os
 import sys
 from pathlib import Path
+from typing import get_args
 
 from service.cli.common import Subparsers, progress_bar
-from service.operations import JOB_KINDS
+from service.operations.registry import JOB_KINDS
+from service.schemas.jobs import JobStatus
 
 __all__ = ["add_jobs"]
 
@@ -159,7 +161,7 @@ def add_jobs(sub: Subparsers) -> None:
     jl.add_argument(
         "--status",
         default=None,
-        choices=("queued", "running", "succeeded", "failed", "cancelled", "interrupted"),
+        choices=get_args(JobStatus),
     )
     jl.add_argument("--limit", type=int, default=20)
     jb.set_defaults(func=_jobs)

@@ -1,5 +1,5 @@
 """The ``seatopt`` command line: evaluate, optimise, study, calibrate, simulate, robust,
-pareto, serve, jobs, openapi."""
+pareto, sweep, serve, jobs, openapi."""
 
 from __future__ import annotations
 

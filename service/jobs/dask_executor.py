@@ -85,9 +85,8 @@ def _run_task(kind: str, request: dict[str, Any], name: str, plan: Any = None) -
     import distributed
 
     import optim
-
-    from .. import operations
-    from ..problems import problem_of_exception
+    from service.operations import registry
+    from service.problems import problem_of_exception
 
     client = distributed.get_client()
     worker = distributed.get_worker()
@@ -117,7 +116,7 @@ def _run_task(kind: str, request: dict[str, Any], name: str, plan: Any = None) -
         done.set(int(n))
 
     try:
-        out = operations.run(kind, request, plan=plan, progress=progress, should_stop=should_stop)
+        out = registry.run(kind, request, plan=plan, progress=progress, should_stop=should_stop)
         return "result", out
     except optim.Cancelled as exc:
         return "cancelled", str(exc)
@@ -129,7 +128,8 @@ class DaskHandle:
     """One job running as a Dask task (the :class:`~service.jobs.executor.Handle` interface).
 
     ``conn`` becomes readable when the task finishes, so the job manager's
-    dispatcher wakes for it as for a local worker's pipe.
+    dispatcher wakes for it as for a local worker's pipe; ``progress_variable``
+    is the Dask Variable through which the task reports its units done.
     """
 
     def __init__(self, client, future, name: str, grace: float) -> None:
@@ -144,7 +144,7 @@ class DaskHandle:
         self.finished = False
         self._started = distributed.Event(name + "-started", client=client)
         self._stop = distributed.Event(name + "-stop", client=client)
-        self._progress = distributed.Variable(name + "-progress", client=client)
+        self.progress_variable = distributed.Variable(name + "-progress", client=client)
         self._last = -1
         self.conn, self._w = Pipe(duplex=False)
         # the dispatcher waits on ``sentinel`` and ``conn`` as on a local worker's
@@ -180,7 +180,7 @@ class DaskHandle:
             except (EOFError, OSError):
                 pass
         try:
-            n = self._progress.get(timeout=1.0)
+            n = self.progress_variable.get(timeout=1.0)
         except Exception:  # the scheduler is busy or unreachable: no news this time
             n = None
         if isinstance(n, int) and n > self._last:
@@ -255,7 +255,7 @@ class DaskHandle:
     def _forget(self) -> None:
         """Remove the job's Variable and Events from the scheduler (clearing an
         Event nobody waits on deletes it), so it keeps no state per finished job."""
-        self._progress.delete()
+        self.progress_variable.delete()
         self._stop.clear()
         self._started.clear()
 
@@ -276,6 +276,12 @@ class DaskExecutor:
         self.grace = grace
         self._client = None
         self._lock = threading.Lock()
+
+    @property
+    def connected_client(self):
+        """The client if one is connected (or was, and is not closed yet), else None;
+        unlike :attr:`client` it never connects."""
+        return self._client
 
     @property
     def client(self):

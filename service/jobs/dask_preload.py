@@ -24,8 +24,8 @@ def _preload() -> None:
     import optim.robust.comparison
     import optim.robust.pareto
     import optim.robust.sweep  # noqa: F401
-
-    from .. import operations, problems  # noqa: F401
+    from service import problems  # noqa: F401
+    from service.operations import registry  # noqa: F401
 
     optim.physics.compiled.warm()
 

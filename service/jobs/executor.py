@@ -52,7 +52,7 @@ class Executor(Protocol):
 
     def start(self, kind: str, request: dict[str, Any], plan: Any = None) -> Handle:
         """Start ``kind`` on its JSON ``request``; ``plan`` (None: none) is passed on
-        to ``operations.run(kind, request, plan=plan, ...)``."""
+        to ``service.operations.registry.run(kind, request, plan=plan, ...)``."""
 
     def close(self) -> None:
         """Release what the executor holds (called when the job manager stops)."""

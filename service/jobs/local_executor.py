@@ -46,9 +46,8 @@ def _child(
 ) -> None:
     """Worker body: run the operation, report progress and the outcome on ``conn``."""
     import optim
-
-    from .. import operations
-    from ..problems import problem_of_exception
+    from service.operations import registry
+    from service.problems import problem_of_exception
 
     signal.signal(signal.SIGINT, signal.SIG_IGN)  # the server's Ctrl-C is the server's
     _die_with_parent()
@@ -59,7 +58,7 @@ def _child(
         conn.send(("progress", int(done)))
 
     try:
-        out = operations.run(kind, request, plan=plan, progress=progress, should_stop=stop.is_set)
+        out = registry.run(kind, request, plan=plan, progress=progress, should_stop=stop.is_set)
         conn.send(("result", out))
     except optim.Cancelled as exc:
         conn.send(("cancelled", str(exc)))
@@ -185,7 +184,7 @@ class ProcessExecutor:
             for var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
                 os.environ.setdefault(var, "1")
             os.environ.setdefault("MPLBACKEND", "Agg")
-            ctx.set_forkserver_preload(["service.operations", "service.problems"])
+            ctx.set_forkserver_preload(["service.operations.registry", "service.problems"])
             cls._ctx = ctx
         return cls._ctx
 

@@ -20,7 +20,8 @@ import time
 from multiprocessing.connection import wait
 from typing import Any, cast
 
-from ..problems import Conflict, NotFound, TooBusy, problem
+from service.problems import Conflict, NotFound, TooBusy, problem
+
 from .executor import NOT_STARTED, Executor, Message
 from .local_executor import ProcessExecutor, Worker
 from .store import FINAL, JobStore
@@ -213,6 +214,9 @@ class JobManager:
             except (OSError, TimeoutError) as exc:
                 # the cluster is unreachable (a Dask scheduler down): the job waits
                 _log.warning("job %s could not start, kept queued: %r", row.id, exc)
+                if plan is not None:  # it never ran: the retry reuses it
+                    with self._plans_lock:
+                        self._plans[row.id] = plan
                 self.store.requeue(
                     row.id,
                     f"queued: the executor is unreachable ({type(exc).__name__}: {exc}); retrying",

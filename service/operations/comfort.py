@@ -13,7 +13,7 @@ from optim.comfort.ride import RideComfort, ride_comfort, simulate_ride
 from optim.physics.timedomain import half_sine_bump
 from optim.physics.timedomain import simulate as simulate_time
 from service.config import Settings
-from service.operations.inputs import (
+from service.operations.common import (
     Progress,
     StopCheck,
     check_stop,

@@ -13,7 +13,7 @@ from optim.doe.rsm import ResponseSurface, sequential_model_ss
 from optim.doe.taguchi import analyse
 from optim.problem.objectives import Objective
 from service.config import Settings
-from service.operations.inputs import (
+from service.operations.common import (
     Progress,
     StopCheck,
     check_stop,

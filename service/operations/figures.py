@@ -8,7 +8,7 @@ from typing import Any
 import numpy as np
 
 from service.operations.comfort import simulate
-from service.operations.inputs import field_paths, resolve
+from service.operations.common import field_paths, resolve
 from service.schemas.comfort import (
     SimulateRequest,
 )

@@ -16,7 +16,8 @@ from typing import Any
 from pydantic import BaseModel
 
 from service.config import Settings
-from service.operations.inputs import Progress, StopCheck
+from service.operations.common import Progress, StopCheck
+from service.schemas.jobs import ProgressUnit
 
 __all__ = ["JobKind", "Plan"]
 
@@ -37,7 +38,7 @@ class Plan:
     """
 
     total: int
-    unit: str
+    unit: ProgressUnit
     product: Any = None
 
 

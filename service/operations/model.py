@@ -11,7 +11,7 @@ from optim.comfort.ride import ride_comfort
 from optim.physics.response import Reference
 from service.config import Settings
 from service.operations.comfort import ride_out
-from service.operations.inputs import field_paths, resolve
+from service.operations.common import field_paths, resolve
 from service.schemas.model import (
     CurveOut,
     EvaluateRequest,

@@ -11,7 +11,7 @@ from optim.problem.objectives import Objective
 from optim.solvers.dispatch import optimise as run_optimise
 from optim.solvers.dispatch import result_dict
 from service.config import Settings
-from service.operations.inputs import Progress, StopCheck, field_paths, under
+from service.operations.common import Progress, StopCheck, field_paths, under
 from service.operations.kind import JobKind, Plan
 from service.schemas.optimise import OptimiseRequest, OptimiseResponse
 

@@ -14,8 +14,8 @@ from typing import Any
 import optim
 from service.config import Settings
 from service.operations.comfort import SIMULATE_JOB
+from service.operations.common import Progress, StopCheck
 from service.operations.doe import DOE_JOB
-from service.operations.inputs import Progress, StopCheck
 from service.operations.kind import JobKind, Plan
 from service.operations.optimise import OPTIMISE_JOB
 from service.operations.robust import PARETO_JOB, ROBUST_JOB

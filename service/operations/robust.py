@@ -5,7 +5,7 @@ from __future__ import annotations
 import optim
 from optim.jsonable import jsonable
 from service.config import Settings
-from service.operations.inputs import Progress, StopCheck
+from service.operations.common import Progress, StopCheck
 from service.operations.kind import JobKind, Plan
 from service.schemas.robust import ParetoRequest, ParetoResponse, RobustRequest, RobustResponse
 

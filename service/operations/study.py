@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from service.config import Settings
-from service.operations.inputs import Progress, StopCheck
+from service.operations.common import Progress, StopCheck
 from service.operations.kind import JobKind, Plan
 from service.schemas.common import DesignIn
 from service.schemas.study import MethodOut, StudyRequest, StudyResponse

@@ -10,7 +10,7 @@ import numpy as np
 
 import optim
 from service.config import Settings
-from service.operations.inputs import Progress, StopCheck
+from service.operations.common import Progress, StopCheck
 from service.operations.kind import JobKind, Plan
 from service.schemas.sweep import MAX_SWEEP_ROWS, SweepRequest, SweepResponse
 

@@ -170,7 +170,7 @@ def job_schemas(entries: Sequence[JobKindSchema]) -> JobSchemas:
             create_model(
                 f"{e.title}JobIn",
                 __base__=JobInBase,
-                __doc__=f"A {e.kind} job: {e.description[0].lower()}{e.description[1:]}",
+                __doc__=f"A job of kind {e.kind}: {e.description[0].lower()}{e.description[1:]}",
                 **_fields(kind=(_literal(e.kind), Field(description="Operation."))),
                 request=(e.request, request_field),
             )
@@ -179,7 +179,7 @@ def job_schemas(entries: Sequence[JobKindSchema]) -> JobSchemas:
             create_model(
                 f"{e.title}Job",
                 __base__=summary,
-                __doc__=f"A {e.kind} job with its request, result and error.",
+                __doc__=f"A job of kind {e.kind} with its request, result and error.",
                 **_fields(
                     kind=(_literal(e.kind), Field(description="Operation.")),
                     result=(

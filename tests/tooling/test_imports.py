@@ -51,9 +51,10 @@ def project_files(*tops: str) -> list[Path]:
     return sorted(p for top in tops for p in (ROOT / top).rglob("*.py"))
 
 
-def imports(path: Path) -> list[tuple[str, str | None, ast.AST]]:
-    """(module, imported name or None, node) of every import of ``path``."""
-    me = module_of(path)
+def imports(path: Path, module: str | None = None) -> list[tuple[str, str | None, ast.AST]]:
+    """(module, imported name or None, node) of every import of ``path``, the module
+    ``module`` (default: the module ``path`` is in the checkout)."""
+    me = module or module_of(path)
     package = me if path.name == "__init__.py" else me.rpartition(".")[0]
     out: list[tuple[str, str | None, ast.AST]] = []
     for node in ast.walk(ast.parse(path.read_text())):
@@ -70,14 +71,28 @@ def imports(path: Path) -> list[tuple[str, str | None, ast.AST]]:
     return out
 
 
-def edges(path: Path) -> set[str]:
-    """Project modules ``path`` imports (``from a import b`` is ``a.b`` when b is a module)."""
+def edges(path: Path, module: str | None = None) -> set[str]:
+    """Project modules ``path`` imports (``from a import b`` is ``a.b`` when b is a module).
+
+    Importing ``a.b.c`` also runs ``a/b/__init__.py``; that adds no edge because
+    every subpackage face imports nothing (tested below).
+    """
     out = set()
-    for mod, name, _ in imports(path):
+    for mod, name, _ in imports(path, module):
         if mod.split(".")[0] not in PACKAGES:
             continue
         out.add(f"{mod}.{name}" if name and is_module(f"{mod}.{name}") else mod)
     return out
+
+
+def test_subpackage_faces_import_nothing_of_the_project():
+    """Importing one module of a package must not load the whole package (nor hide a
+    loop face -> submodule -> face); only the top face ``optim`` re-exports."""
+    faces = [p for p in project_files(*PACKAGES) if p.name == "__init__.py"]
+    faces = [p for p in faces if p.parent != ROOT / "optim"]
+    assert len(faces) > 10
+    for face in faces:
+        assert edges(face) == set(), face
 
 
 def graph() -> dict[str, set[str]]:
@@ -138,11 +153,11 @@ def service_layer(module: str) -> str:
     return parts[1] if len(parts) > 1 else "face"
 
 
-def layer_violations(path: Path) -> list[str]:
-    me = module_of(path)
+def layer_violations(path: Path, module: str | None = None) -> list[str]:
+    me = module or module_of(path)
     mine = service_layer(me)
     out = []
-    for mod, _, _ in imports(path):
+    for mod, _, _ in imports(path, me):
         top = mod.split(".")[0]
         if top in SERVICE_FORBIDDEN.get(mine, ()):
             out.append(f"{me} imports {mod}")
@@ -171,42 +186,76 @@ def test_service_modules_import_only_their_layer_or_lower(path):
 
 
 def test_the_service_layer_check_can_fail(tmp_path):
-    probe = ROOT / "service" / "operations" / "_probe_for_layer_test.py"
-    try:
-        probe.write_text("import fastapi\nfrom service.api.deps import manager\n")
-        found = layer_violations(probe)
-    finally:
-        probe.unlink()
+    probe = tmp_path / "probe.py"
+    probe.write_text("import fastapi\nfrom service.api.deps import manager\n")
+    found = layer_violations(probe, "service.operations._probe_for_layer_test")
     assert "service.operations._probe_for_layer_test imports fastapi" in found
     assert any("(operations) imports service.api.deps (api), a layer above" in v for v in found)
 
 
-def private_uses(path: Path) -> list[str]:
-    """Private names of another project module that ``path`` imports or reads."""
+#: Top packages whose private names must stay in their file (tests and bench too).
+CHECKED = (*PACKAGES, "tests", "bench")
+
+
+def _dotted(node: ast.AST) -> list[str] | None:
+    """``a.b.c`` of a chain of names and attributes, or None."""
+    parts = []
+    while isinstance(node, ast.Attribute):
+        parts.append(node.attr)
+        node = node.value
+    if not isinstance(node, ast.Name):
+        return None
+    return [node.id, *reversed(parts)]
+
+
+def _private(name: str) -> bool:
+    return name.startswith("_") and not name.startswith("__")
+
+
+def private_uses(path: Path, module: str | None = None) -> list[str]:
+    """Private names of another project file that ``path`` imports or reads.
+
+    Caught: ``from m import _x``, ``import m._x``, ``alias._x`` and longer chains
+    (``optim.physics.compiled._state``, ``physics.response._x``) through any name
+    bound to a project module or to a name imported from one (a class's private
+    members too), and ``getattr``/``setattr``/``monkeypatch.setattr`` with a
+    private name in a string. Not caught: private attributes of an object whose
+    type is only known at run time (``obj._x`` of a local variable).
+    """
     out = []
-    aliases: dict[str, str] = {}
-    for mod, name, node in imports(path):
-        if mod.split(".")[0] not in PACKAGES:
+    bound: dict[str, str] = {}  # local name -> the project path it stands for
+    for mod, name, node in imports(path, module):
+        if mod.split(".")[0] not in CHECKED:
             continue
         target = f"{mod}.{name}" if name else mod
-        private = [p for p in target.split(".") if p.startswith("_") and not p.startswith("__")]
-        if private:
+        if any(_private(p) for p in target.split(".")):
             out.append(f"line {node.lineno}: imports {target}")
         assert isinstance(node, ast.Import | ast.ImportFrom)
         for a in node.names:
             if name is None and a.name == mod:
-                aliases[a.asname or a.name.split(".")[0]] = a.asname and mod or mod.split(".")[0]
-            elif name == a.name and is_module(target):
-                aliases[a.asname or a.name] = target
+                bound[a.asname or mod.split(".")[0]] = mod if a.asname else mod.split(".")[0]
+            elif name == a.name:
+                bound[a.asname or a.name] = target
     for node in ast.walk(ast.parse(path.read_text())):
-        if (
-            isinstance(node, ast.Attribute)
-            and node.attr.startswith("_")
-            and not node.attr.startswith("__")
-            and isinstance(node.value, ast.Name)
-            and node.value.id in aliases
-        ):
-            out.append(f"line {node.lineno}: reads {aliases[node.value.id]}.{node.attr}")
+        if isinstance(node, ast.Attribute) and _private(node.attr):
+            chain = _dotted(node)
+            if chain and chain[0] in bound:
+                full = ".".join([bound[chain[0]], *chain[1:]])
+                out.append(f"line {node.lineno}: reads {full}")
+        elif isinstance(node, ast.Call) and len(node.args) >= 2:
+            func = _dotted(node.func)
+            target, attr = _dotted(node.args[0]), node.args[1]
+            if (
+                func
+                and func[-1] in ("getattr", "setattr", "delattr")
+                and target
+                and target[0] in bound
+                and isinstance(attr, ast.Constant)
+                and isinstance(attr.value, str)
+                and _private(attr.value)
+            ):
+                full = ".".join([bound[target[0]], *target[1:], attr.value])
+                out.append(f"line {node.lineno}: {func[-1]} {full}")
     return out
 
 
@@ -220,15 +269,33 @@ def test_no_private_name_crosses_a_file(path):
 
 
 def test_the_private_name_check_can_fail(tmp_path):
-    probe = ROOT / "tests" / "_probe_private.py"
-    try:
-        probe.write_text(
-            "from optim.physics import response\nfrom optim.physics.response import _x\n"
-            "import optim.physics.compiled as c\nresponse._ratios(1)\nc._state\n"
-        )
-        found = private_uses(probe)
-    finally:
-        probe.unlink()
-    assert "line 2: imports optim.physics.response._x" in found
-    assert "line 4: reads optim.physics.response._ratios" in found
-    assert "line 5: reads optim.physics.compiled._state" in found
+    probe = tmp_path / "probe.py"
+    probe.write_text(
+        "from optim.physics import response\n"
+        "from optim.physics.response import _x\n"
+        "import optim.physics.compiled as c\n"
+        "import optim.physics.model\n"
+        "from optim import physics\n"
+        "from optim.solvers.nlp import DesignNLP\n"
+        "from tests.optim.doe.test_rsm import _helper\n"
+        "response._ratios(1)\n"
+        "c._state\n"
+        "optim.physics.model._MASSES\n"
+        "physics.response._y\n"
+        "DesignNLP._start\n"
+        "monkeypatch.setattr(c, '_BLOCK', 1)\n"
+        "getattr(response, '_z')\n"
+        "self._mine\n"
+    )
+    found = private_uses(probe, "tests.probe")
+    assert sorted(found, key=lambda s: int(s.split()[1].rstrip(":"))) == [
+        "line 2: imports optim.physics.response._x",
+        "line 7: imports tests.optim.doe.test_rsm._helper",
+        "line 8: reads optim.physics.response._ratios",
+        "line 9: reads optim.physics.compiled._state",
+        "line 10: reads optim.physics.model._MASSES",
+        "line 11: reads optim.physics.response._y",
+        "line 12: reads optim.solvers.nlp.DesignNLP._start",
+        "line 13: setattr optim.physics.compiled._BLOCK",
+        "line 14: getattr optim.physics.response._z",
+    ]

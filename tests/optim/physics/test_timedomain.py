@@ -67,9 +67,9 @@ def test_modal_propagation_is_dlsims_recursion(preset, method, signal, monkeypat
         road = road_profile("C", speed=20.0, duration=12.0, sample_rate=400, seed=3).height
     else:
         _, road = half_sine_bump(0.05, 0.5, 10.0, 12.0, dt, start=0.2)
-    monkeypatch.setattr(td, "_BLOCK", 1000)  # 4,800 samples: 5 blocks
+    monkeypatch.setattr(td, "BLOCK", 1000)  # 4,800 samples: 5 blocks
     modal = simulate(params, road, dt, method=method)
-    monkeypatch.setattr(td, "_MAX_MODAL_CONDITION", 0.0)  # forces scipy's dlsim
+    monkeypatch.setattr(td, "MAX_MODAL_CONDITION", 0.0)  # forces scipy's dlsim
     reference = simulate(params, road, dt, method=method)
     for name in ("displacement", "velocity", "acceleration"):
         a, b = getattr(modal, name), getattr(reference, name)

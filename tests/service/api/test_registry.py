@@ -107,7 +107,9 @@ def test_every_kind_has_examples_a_cli_kind_and_spec_components(kind, spec):
 
 
 def test_a_job_post_builds_its_doe_design_once(tmp_path, monkeypatch):
-    """The check builds the design; the plan and the worker reuse it (counted in this process)."""
+    """The check builds the design and the plan holds it: counted in the API process
+    only (the worker is another process; ``test_the_worker_reuses_the_plan_product``
+    checks that the worker's ``run`` builds nothing when handed the plan)."""
     from optim.doe import experiments
 
     calls = []
@@ -129,6 +131,7 @@ def test_a_job_post_builds_its_doe_design_once(tmp_path, monkeypatch):
 
 
 def test_a_job_post_draws_its_sweep_sample_once(tmp_path, monkeypatch):
+    """As for a DOE: counted in the API process."""
     from optim.robust import sweep
 
     calls = []
@@ -147,7 +150,8 @@ def test_a_job_post_draws_its_sweep_sample_once(tmp_path, monkeypatch):
 
 
 def test_the_worker_reuses_the_plan_product():
-    """run() with the prepared design does not build it again; without it, it does."""
+    """run() with the prepared design does not build it again; without it (a job
+    recovered from the store), it does, with the same result."""
     from optim.doe import experiments
     from service.operations.registry import prepare, run
 
@@ -192,7 +196,28 @@ def test_the_schemas_value_lists_are_what_optim_accepts():
     assert args(common.RoadClass) == optim.ROAD_CLASSES
     for c in args(common.RoadClass):
         assert class_bounds(c)[0] > 0
-    assert set(args(common.ReferenceName)) == {"road", "floor"}
+    # references: each one a frequency response answers for, and nothing else
+    import numpy as np
+
+    fr = optim.frequency_response(optim.get_preset("literature").parameters, np.array([4.0]))
+    for ref in args(common.ReferenceName):
+        assert np.isfinite(fr.magnitude("head", ref)).all()
+    with pytest.raises(optim.InvalidInputError):
+        fr.magnitude("head", "ground")
+    # couplings: each builds parameters, and nothing else does
+    base = optim.get_preset("literature").parameters
+    for c in args(common.Coupling):
+        assert base.replace(coupling=c).coupling == c
+    with pytest.raises(optim.InvalidInputError):
+        base.replace(coupling="stacked")
+    # weightings: each one the comfort metrics compute, and nothing else
+    from optim.comfort.metrics import WEIGHTINGS, Weighting
+
+    assert set(args(Weighting)) == set(WEIGHTINGS)
+    for w in args(Weighting):
+        assert np.isfinite(optim.weighting(4.0, w))
+    with pytest.raises(optim.InvalidInputError):
+        optim.weighting(4.0, "Wz")
     assert set(args(common.SolveStatus)) == set(STATUSES)
     # objective kinds: each builds an Objective
     from service.schemas.optimise import ObjectiveIn
@@ -203,3 +228,20 @@ def test_the_schemas_value_lists_are_what_optim_accepts():
     from service.schemas.optimise import OptimiseRequest
 
     assert set(args(OptimiseRequest.model_fields["method"].annotation)) == set(METHODS)
+
+
+def test_the_worker_reuses_the_sweep_sample(monkeypatch):
+    from optim.robust import sweep
+    from service.operations.registry import prepare, run
+
+    job = JOBS["sweep"]
+    req = job.request.model_validate(job.example)
+    product = prepare("sweep", req, Settings()).product
+    calls = []
+    real = sweep.sample_design
+    monkeypatch.setattr(sweep, "sample_design", lambda *a, **k: calls.append(1) or real(*a, **k))
+    with_plan = run("sweep", req.model_dump(mode="json"), plan=product)
+    assert calls == []
+    without = run("sweep", req.model_dump(mode="json"))
+    assert calls == [1]
+    assert with_plan == without

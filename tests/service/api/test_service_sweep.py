@@ -4,13 +4,12 @@ from __future__ import annotations
 
 import typing
 
-from service import operations
-from service.operations.registry import JOB_SCHEMAS
+from service.operations.registry import JOB_KINDS, JOB_SCHEMAS
 from service.schemas.jobs import ProgressUnit
 
 
 def test_every_job_kind_is_in_the_job_schemas():
-    assert set(typing.get_args(JOB_SCHEMAS.kind)) == set(operations.JOB_KINDS)
+    assert set(typing.get_args(JOB_SCHEMAS.kind)) == set(JOB_KINDS)
     assert "chunks" in typing.get_args(ProgressUnit)
 
 

@@ -105,7 +105,7 @@ def test_jobs_submit_offers_every_job_kind_of_the_service(capsys):
     import pytest
 
     from service.cli.main import build_parser
-    from service.operations import JOB_KINDS
+    from service.operations.registry import JOB_KINDS
 
     parser = build_parser()
     assert {"robust", "pareto", "sweep"} <= set(JOB_KINDS)

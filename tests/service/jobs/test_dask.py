@@ -278,12 +278,12 @@ def test_the_app_closes_its_dask_client_when_it_stops(cluster, tmp_path, job_app
         r = c.post("/v1/jobs", json={"kind": "doe", "request": DOE})
         assert c.wait(r.json()["id"], lambda j: j["status"] == "succeeded")
         executor = c.app.state.jobs.executor
-        client = executor._client
+        client = executor.connected_client
         assert client is not None and client.status == "running"
         # the preload plugin readied both workers of the cluster
         plugins = client.run(lambda dask_worker: sorted(dask_worker.plugins))
         assert all("seatopt-preload" in p for p in plugins.values()), plugins
-    assert executor._client is None and client.status == "closed"
+    assert executor.connected_client is None and client.status == "closed"
 
 
 def test_a_job_whose_dask_worker_is_killed_completes_on_another(tmp_path, job_app):
@@ -307,7 +307,7 @@ def test_a_job_whose_dask_worker_is_killed_completes_on_another(tmp_path, job_ap
     assert j["status"] == "succeeded", j
     assert j["progress"]["done"] == 400
     # the re-run is the seeded computation: the same optimum as in this process
-    from service import operations
+    from service.operations import registry as operations
 
     local = operations.run("optimise", request)
     assert j["result"]["objective"] == local["objective"]
@@ -317,8 +317,8 @@ def test_a_job_whose_dask_worker_is_killed_completes_on_another(tmp_path, job_ap
 def test_a_dask_job_hands_its_plan_to_the_operation(monkeypatch):
     """The plan is an argument of the job's task: on an in-process cluster the task
     sees the patched ``operations.run`` and returns what it was handed."""
-    from service import operations
     from service.jobs.dask_executor import DaskExecutor
+    from service.operations import registry as operations
 
     def run(kind, request, *, plan=None, progress=None, should_stop=None):
         progress(1)
@@ -369,7 +369,7 @@ def test_a_task_whose_api_went_away_stops_computing(cluster):
     with distributed.Client(cluster, set_as_default=False) as observer:
         handle = executor.start("optimise", LONG_GA)  # about a minute of GA
         for _ in range(300):
-            if _executing(observer) == 1 and handle._progress.get() >= 1:
+            if _executing(observer) == 1 and handle.progress_variable.get() >= 1:
                 break
             time.sleep(0.1)
         assert _executing(observer) == 1

@@ -247,7 +247,7 @@ class _Forked(ProcessExecutor):
 
 
 def test_the_local_executor_passes_the_plan_to_operations_run(monkeypatch):
-    from service import operations
+    from service.operations import registry as operations
 
     def run(kind, request, *, plan=None, progress=None, should_stop=None):
         progress(1)
@@ -270,10 +270,10 @@ def test_the_local_executor_passes_the_plan_to_operations_run(monkeypatch):
     }
 
 
-def test_operations_run_takes_a_plan_it_ignores():
+def test_operations_run_takes_a_plan_keyword():
     import inspect
 
-    from service import operations
+    from service.operations import registry as operations
 
     params = inspect.signature(operations.run).parameters
     assert list(params) == ["kind", "request", "plan", "progress", "should_stop"]

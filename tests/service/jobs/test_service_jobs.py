@@ -163,6 +163,11 @@ def test_a_failing_job_reports_problem_details(client):
         ),
         ({"kind": "bake", "request": {}}, "kind"),
         ({"kind": "study", "request": {"starts": True}}, "request.starts"),
+        # the kinds 0.1.0 named with their tag in front (robust.request.screening)
+        ({"kind": "robust", "request": {"screening": "x"}}, "request.screening"),
+        ({"kind": "pareto", "request": {"front_points": 2.5}}, "request.front_points"),
+        ({"kind": "sweep", "request": {"chunk_size": "4"}}, "request.chunk_size"),
+        ({"kind": "sweep", "request": {"designs": 65_536}}, "request.designs"),
     ],
 )
 def test_bad_jobs_are_422_naming_the_request_field(client, body, field):
