@@ -14,7 +14,7 @@ import optim
 from service.api import examples, problems
 from service.api.deps import manager
 from service.api.limits import BodyLimit, HeavyGate, HeavyGateMiddleware
-from service.api.routes import comfort, doe, figures, jobs, meta, model, optimise, robust
+from service.api.routes import comfort, docs, doe, figures, jobs, meta, model, optimise, robust
 from service.config import Settings
 from service.jobs.local_executor import ProcessExecutor
 
@@ -67,6 +67,10 @@ def create_app(settings: Settings | None = None) -> FastAPI:
         "application/problem+json.",
         generate_unique_id_function=_operation_id,
         lifespan=_lifespan,
+        # FastAPI's own pages load Swagger UI and Redoc from a CDN; the docs router
+        # serves them from the package's assets instead (offline deployments)
+        docs_url=None,
+        redoc_url=None,
     )
     app.state.settings = settings
     app.state.gate = HeavyGate(settings.max_heavy_requests, settings.retry_after_seconds)
@@ -77,6 +81,7 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     problems.install(app)
     for r in ROUTERS:
         app.include_router(r)
+    app.include_router(docs.router)  # /, /docs, /redoc and their assets; not in the spec
     # Gzip large responses for clients that accept it (a 20k-point evaluate is ~16 MB
     # of JSON, ~5 MB gzipped); the body limit is outermost.
     base_openapi = app.openapi
