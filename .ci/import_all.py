@@ -48,6 +48,13 @@ def main() -> int:
     if not examples.load():
         print(f"the wheel has no recorded response examples ({examples.FILE})")
         return 1
+    # the offline API docs' Swagger UI and Redoc files come with the installed dependency
+    from service.api.routes import docs
+
+    absent = [name for name in docs.ASSETS if not (docs.ASSETS_DIR / name).is_file()]
+    if absent:
+        print(f"the installed docs assets lack {', '.join(absent)} (in {docs.ASSETS_DIR})")
+        return 1
     print(f"imported all {len(names)} modules of optim and service from the installed wheel")
     return 0
 
