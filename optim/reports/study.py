@@ -26,7 +26,7 @@ import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, cast
+from typing import TYPE_CHECKING, Any, cast
 
 import numpy as np
 
@@ -37,7 +37,7 @@ from optim.doe.rsm import ResponseSurface, SequentialRow, sequential_model_ss
 from optim.errors import Cancelled, InfeasibleDesignError
 from optim.physics.design import DESIGN_SYMBOLS, DESIGN_VARIABLES, TAGUCHI_RUN1, Design, Preset
 from optim.physics.presets import PRESET_NAMES, get_preset
-from optim.physics.response import Peak, band_peak, find_peaks, value_at
+from optim.physics.response import Peak, band_peak, find_peaks, frequency_response, value_at
 from optim.problem.constraints import STUDY_REGION, ConstraintSettings, evaluate_constraints
 from optim.problem.design_problem import DesignProblem
 from optim.problem.objectives import Objective
@@ -45,6 +45,9 @@ from optim.reports.plotting import plot_transmissibility
 from optim.solvers.ga import solve_ga
 from optim.solvers.nlp import DEFAULT_STARTS, solve_nlp
 from optim.solvers.qp import optimise_surface
+
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
 
 __all__ = [
     "STUDY_REPORTED_PEAKS",
@@ -65,6 +68,8 @@ __all__ = [
     "run_optimisation_study",
     "run_study",
     "STUDY_STEPS",
+    "COINCIDENT_DB",
+    "methods_figure",
     "plot_methods",
 ]
 
@@ -548,29 +553,132 @@ class StudyReport:
         return out
 
 
-def plot_methods(designs: dict[str, dict[str, float]], path, *, format: str | None = None):
+#: Two methods' curves closer than this everywhere (dB) are drawn as coinciding: nested widths.
+COINCIDENT_DB = 0.5
+
+
+def methods_figure(
+    designs: dict[str, dict[str, float]], *, feasible: dict[str, bool] | None = None
+) -> Figure:
+    """The figure of [`plot_methods`][optim.reports.study.plot_methods]: one head / road curve per
+    method, every method in the legend. Feasible designs (every constraint of
+    [`optim.problem.constraints`][optim.problem.constraints] holds) are solid lines with a filled
+    circle at their 0.5-20 Hz band peak, infeasible ones dashed with an open circle. Curves that
+    coincide (within [`COINCIDENT_DB`][optim.reports.study.COINCIDENT_DB] over the band) are drawn
+    nested, the first widest, so each stays visible, and the legend names the curve each lies on.
+
+    Parameters
+    ----------
+    designs : mapping method -> design variables (SI, theta in degrees)
+    feasible : mapping method -> bool, optional
+        Default: [`evaluate_constraints`][optim.problem.constraints.evaluate_constraints] of each
+        design on the study-calibrated preset with the default settings.
+    """
+    from matplotlib.lines import Line2D
+
+    from optim.reports.plotting import new_figure
+
+    cal = get_preset("study-calibrated")
+    f = np.geomspace(0.3, 30.0, 800)
+    band = (f >= 0.5) & (f <= 20.0)
+    names = list(designs)
+    params = {m: Design(**designs[m]).parameters(cal) for m in names}
+    if feasible is None:
+        feasible = {
+            m: all(
+                r.satisfied
+                for r in evaluate_constraints(Design(**designs[m]), cal, ConstraintSettings())
+            )
+            for m in names
+        }
+    db = {m: frequency_response(params[m], f).db("head", "road") for m in names}
+    # group each curve with the first earlier one it coincides with
+    first_of: dict[str, str] = {}
+    for i, m in enumerate(names):
+        first_of[m] = next(
+            (
+                first_of[e]
+                for e in names[:i]
+                if np.max(np.abs(db[m][band] - db[e][band])) < COINCIDENT_DB
+            ),
+            m,
+        )
+    groups: dict[str, list[str]] = {}
+    for m in names:
+        groups.setdefault(first_of[m], []).append(m)
+    colours = [f"C{i}" for i in range(10)] + ["black", "0.55", "#8B4513", "#006400"]
+    fig = new_figure(12, 5.2)
+    ax = fig.subplots()
+    for i, m in enumerate(names):
+        group = groups[first_of[m]]
+        rank = group.index(m)
+        ok = bool(feasible.get(m, True))
+        label = m if rank == 0 else f"{m} (on {group[0]}'s curve)"
+        (line,) = ax.semilogx(
+            f,
+            db[m],
+            color=colours[i % len(colours)],
+            lw=1.5 + 2.5 * (len(group) - 1 - rank),
+            ls="-" if ok else "--",
+            label=label,
+            zorder=2 + rank,
+        )
+        k = int(np.argmax(np.where(band, db[m], -np.inf)))
+        ax.plot(
+            f[k],
+            db[m][k],
+            "o",
+            ms=6,
+            color=line.get_color(),
+            mfc=line.get_color() if ok else "white",
+            mew=1.5,
+            zorder=10 + rank,
+        )
+    ax.axvline(4.0, color="grey", lw=0.8, ls=":", label="4 Hz (the study's objective)")
+    handles, _ = ax.get_legend_handles_labels()
+    handles += [
+        Line2D([], [], color="0.3", ls="-", marker="o", label="feasible: solid, filled band peak"),
+        Line2D(
+            [],
+            [],
+            color="0.3",
+            ls="--",
+            marker="o",
+            mfc="white",
+            label="infeasible: dashed, open band peak",
+        ),
+    ]
+    ax.set_xlabel("frequency [Hz]")
+    ax.set_ylabel("|Z_head / Z_0| [dB]")
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(handles=handles, fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0))
+    ax.set_title("Head / road transmissibility: baseline and each optimum (study-calibrated)")
+    fig.tight_layout()
+    return fig
+
+
+def plot_methods(
+    designs: dict[str, dict[str, float]],
+    path,
+    *,
+    format: str | None = None,
+    feasible: dict[str, bool] | None = None,
+):
     """The methods comparison figure: head / road transmissibility of each method's design on the
-    study-calibrated preset (``study_methods.png`` of [`run_study`][optim.reports.study.run_study]).
+    study-calibrated preset (``study_methods.png`` of [`run_study`][optim.reports.study.run_study];
+    drawn by [`methods_figure`][optim.reports.study.methods_figure]).
 
     Parameters
     ----------
     designs : mapping method -> design variables (a methods table's designs)
     path : str or Path or binary file
     format : {"png", "svg"}, optional
+    feasible : mapping method -> bool, optional
+        Whether each design meets the constraints (default: evaluated here).
     """
-    cal = get_preset("study-calibrated")
-    return plot_transmissibility(
-        {
-            m: Design(**d).parameters(cal)
-            for m, d in designs.items()
-            if m != "Taguchi predicted optimum"
-        },
-        path,
-        band_hz=(0.3, 30.0),
-        peaks=False,
-        format=format,
-        title="Head / road transmissibility: baseline and each optimum",
-    )
+    from optim.reports.plotting import save_figure
+
+    return save_figure(methods_figure(designs, feasible=feasible), path, format)
 
 
 def run_study(
@@ -648,7 +756,11 @@ def run_study(
                 curves, out / "study_baseline.png", title="Baseline (Taguchi run 1): head / road"
             ),
         )
-        mplot = plot_methods({r.method: r.design for r in methods}, out / "study_methods.png")
+        mplot = plot_methods(
+            {r.method: r.design for r in methods},
+            out / "study_methods.png",
+            feasible={r.method: r.feasible for r in methods},
+        )
     return StudyReport(
         baseline=rows,
         directional=directional,

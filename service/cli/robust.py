@@ -65,13 +65,13 @@ def _pareto(args: argparse.Namespace) -> int:
         )
     print(c.format())
     if args.plot:
-        from optim.reports.plotting import plot_pareto
+        from optim.reports.plotting import objective_label, plot_pareto
 
         out = plot_pareto(
             {"epsilon-constraint NLP": c.front.F, "NSGA-II": c.nsga2.F},
             args.plot,
             reference=c.reference,
-            xlabel=f"{rp.measure} {rp.base.objective.kind}",
+            xlabel=f"{rp.measure} {objective_label(rp.base.objective.kind)}",
             title=rp.objective.describe(),
         )
         print(f"plot: {out}")

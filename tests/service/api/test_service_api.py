@@ -147,4 +147,4 @@ def test_study_methods_figure_is_the_cli_plot(tmp_path):
     png = operations.study_figure(result, "png")
     assert png.startswith(b"\x89PNG")
     svg = operations.study_figure(result, "svg").decode()
-    assert "baseline (run 1)" in svg and "Taguchi predicted optimum" not in svg
+    assert "baseline (run 1)" in svg and "Taguchi predicted optimum" in svg
