@@ -317,12 +317,13 @@ def robust_comparison_figure(comparison: Any, *, title: str | None = None) -> Fi
         ax.axvline(ref, color="grey", ls=":", lw=0.8)
         ax.set_xlabel("occupant body mass [kg]")
         ax.grid(True, alpha=0.3)
-        handles, _ = ax.get_legend_handles_labels()
-        ax.legend(handles=handles + extra, fontsize=8)
     a1.set_ylabel(objective_label(rp.base.objective.kind, ", worst over scenarios"))
     a2.set_ylabel(f"suspension travel, {rp.travel.sigmas:g} sigma [mm]")
+    # one legend for both panels, below them, so that it covers no point
+    handles, _ = a2.get_legend_handles_labels()
+    fig.legend(handles=handles + extra, loc="lower center", ncol=3, fontsize=8, frameon=False)
     fig.suptitle(title or comparison.robust.objective_name, fontsize=10)
-    fig.tight_layout()
+    fig.tight_layout(rect=(0, 0.13, 1, 1))
     return fig
 
 

@@ -202,11 +202,14 @@ def test_robust_figure_has_units_and_explains_its_markers():
     fig = robust_comparison_figure(robust_stub())
     assert_units(fig)
     assert fig.axes[0].get_ylabel() == "A(8), worst over scenarios [m/s$^2$]"
+    (legend,) = fig.legends  # one, below both panels
+    texts = [t.get_text() for t in legend.get_texts()]
+    assert texts[:3] == ["nominal optimum", "robust optimum", "half stroke"]
+    assert "infeasible for that occupant" in texts
+    assert "preset's occupant (80.9 kg)" in texts
+    assert "no point: cannot carry them (snap-through)" in texts
     for ax in fig.axes:
-        texts = legend_texts(ax)
-        assert "infeasible for that occupant" in texts
-        assert "preset's occupant (80.9 kg)" in texts
-        assert "no point: cannot carry them (snap-through)" in texts
+        assert ax.get_legend() is None
         crosses = [
             ln for ln in ax.get_lines() if ln.get_marker() == "x" and np.size(ln.get_xdata())
         ]
