@@ -40,7 +40,9 @@ def _evaluate(args: argparse.Namespace) -> int:
     if args.plot:
         from optim.reports.plotting import plot_transmissibility
 
-        out = plot_transmissibility({args.preset: params}, args.plot, dof=args.dof, band_hz=band)
+        out = plot_transmissibility(
+            {args.preset: params}, args.plot, dof=args.dof, band_hz=band, reference=args.reference
+        )
         print(f"plot: {out}")
     return 0
 

@@ -114,3 +114,12 @@ def test_jobs_submit_offers_every_job_kind_of_the_service(capsys):
     with pytest.raises(SystemExit):
         parser.parse_args(["jobs", "submit", "no-such-kind"])
     assert "invalid choice: 'no-such-kind'" in capsys.readouterr().err
+
+
+def test_evaluate_plot_draws_the_reference_it_prints(tmp_path, capsys):
+    # --reference floor: the figure's axis and title are of Z6, the vehicle floor, as printed
+    svg = tmp_path / "t.svg"
+    assert main(["evaluate", "--reference", "floor", "--dof", "seat", "--plot", str(svg)]) == 0
+    assert "seat / floor transmissibility" in capsys.readouterr().out
+    text = svg.read_text()
+    assert "|Z_seat / Z_6| [dB]" in text and "vehicle floor" in text and "Z_0" not in text
