@@ -146,6 +146,11 @@ def transmissibility_figure(
     what = "road" if reference == "road" else "vehicle floor"
     ax.set_title(title or f"{', '.join(dofs)} / {what} displacement transmissibility")
     fig.tight_layout()
+    # labels of peaks in the right third of the axes extend leftwards, so they stay inside
+    lo, hi = np.log10(ax.get_xlim())
+    for t in texts:
+        if (np.log10(t.get_position()[0]) - lo) / (hi - lo) > 2 / 3:
+            t.set_horizontalalignment("right")
     separate_labels(ax, texts)
     return fig
 

@@ -139,6 +139,25 @@ def test_peak_labels_do_not_overlap_after_layout(calibrated, literature):
     assert_units(fig)
 
 
+def test_a_peak_label_near_the_right_edge_stays_inside_the_axes(calibrated):
+    # seat / floor of run 1 peaks at 16.8 Hz, near the band's 20 Hz end
+    fig = transmissibility_figure(
+        {"run 1": TAGUCHI_RUN1.parameters(calibrated)},
+        dof="seat",
+        reference="floor",
+        band_hz=(0.5, 20.0),
+    )
+    (ax,) = fig.axes
+    fig.canvas.draw()
+    r = fig.canvas.get_renderer()
+    assert any(t.get_text().startswith("16.8") for t in ax.texts)
+    frame = ax.get_window_extent(r)
+    for t in ax.texts:
+        b = t.get_window_extent(r)
+        assert frame.x0 <= b.x0 and b.x1 <= frame.x1, t.get_text()
+    assert ax.get_ylabel() == "|Z_seat / Z_6| [dB]"
+
+
 def test_labels_of_nearly_equal_peaks_are_moved_apart(calibrated):
     # Two designs 2 % apart in spring stiffness: their peaks (and labels, where first placed)
     # nearly coincide; after layout no two labels overlap.
