@@ -68,7 +68,7 @@ def test_nlp_beats_every_method_on_the_same_objective(calibrated, rsm, tag):
     assert band.band_peak <= rows["NLP 4 Hz, constrained"].band_peak
     # the same problems as the golden tier's default requests (checked there
     # against differential evolution)
-    from test_golden_optima import GOLDEN
+    from tests.optim.solvers.test_golden_optima import GOLDEN
 
     assert nlp.at_4hz == pytest.approx(GOLDEN["study-calibrated", "4 Hz, bounds only"], rel=1e-5)
     assert rows["NLP 4 Hz, constrained"].at_4hz == pytest.approx(
