@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from typing import Any
 
 import numpy as np
 
@@ -10,6 +11,7 @@ import optim
 from optim.comfort.exposure import HealthGuidance, evaluate_axes, health_guidance
 from optim.comfort.metrics import ComfortMetrics, comfort_metrics, seat_from_signals
 from optim.comfort.ride import RideComfort, ride_comfort, simulate_ride
+from optim.comfort.signals import read_signals
 from optim.physics.timedomain import half_sine_bump
 from optim.physics.timedomain import simulate as simulate_time
 from service.config import Settings
@@ -37,6 +39,8 @@ __all__ = [
     "prepare_simulate",
     "check_comfort",
     "comfort",
+    "COMFORT_CSV_READER",
+    "comfort_csv_fields",
     "check_simulate",
     "simulate",
 ]
@@ -102,6 +106,37 @@ def check_comfort(req: ComfortRequest, cfg: Settings) -> None:
                 f"(SEATOPT_MAX_SIGNAL_SAMPLES), got {len(sig)}",
                 field=name,
             )
+
+
+#: Query parameters of a CSV record that the reader takes (the others are body fields).
+COMFORT_CSV_READER = ("sample_rate", "units", "time_tolerance")
+
+
+def comfort_csv_fields(raw: bytes, params: dict[str, Any]) -> dict[str, Any]:
+    """The JSON body of /v1/comfort for an accelerometer record in CSV.
+
+    Parameters
+    ----------
+    raw : bytes
+        The CSV (format: :mod:`optim.comfort.signals`): columns ``t``/``time`` (s) or a
+        ``sample_rate`` parameter, and ``x``, ``y``, ``z`` or ``signal`` (with
+        ``base_signal``) in m/s^2 or g.
+    params : dict
+        ``sample_rate`` (Hz), ``units`` (of columns with none) and ``time_tolerance``
+        for the reader; any other key is a body field (``weighting``, ``purpose``, ...).
+
+    Returns
+    -------
+    dict
+        The fields of a :class:`~service.schemas.comfort.ComfortRequest`: the columns in
+        m/s^2 and the sample rate in Hz.
+    """
+    reader = {k: params[k] for k in COMFORT_CSV_READER if k in params}
+    sig = read_signals(raw, **reader)
+    body = {k: v for k, v in params.items() if k not in reader}
+    body["sample_rate"] = sig.sample_rate
+    body.update({k: v.tolist() for k, v in sig.channels.items()})
+    return body
 
 
 def _guidance(g: HealthGuidance) -> list[GuidanceZoneOut]:

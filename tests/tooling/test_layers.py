@@ -24,7 +24,7 @@ OPTIM = ROOT / "optim"
 
 #: Each group of optim on a layer; a group imports only from lower ones.
 PACKAGE_LAYERS: dict[str, int] = {
-    "ground": 0,  # errors, jsonable, numerics, validation
+    "ground": 0,  # errors, jsonable, numerics, validation, csvio
     "physics": 1,
     "doe core": 2,
     "comfort": 3,
@@ -40,6 +40,7 @@ MODULE_LAYERS: dict[str, int] = {
     "errors": 0,
     "jsonable": 0,
     "numerics": 0,
+    "csvio": 0,
     "validation": 1,
     "physics.kernel": 0,
     "physics.tree": 0,
@@ -56,9 +57,11 @@ MODULE_LAYERS: dict[str, int] = {
     "doe.designs": 0,
     "doe.taguchi": 0,
     "doe.rsm": 1,
+    "doe.measured": 1,
     "doe.experiments": 2,
     "comfort.metrics": 0,
     "comfort.road": 0,
+    "comfort.signals": 0,
     "comfort.exposure": 1,
     "comfort.ride": 1,
     "problem.constraints": 0,
