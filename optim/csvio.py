@@ -128,7 +128,7 @@ def _first_bad(text: str, start: int, sep: str, names: tuple[str, ...]) -> Inval
         if len(cells) != k:
             return InvalidInputError(
                 f"line {number}: expected {k} values ({', '.join(names)}), got {len(cells)}",
-                field=names[min(len(cells), k) - 1] if len(cells) < k else "csv",
+                field=names[len(cells)] if len(cells) < k else "csv",
             )
         for name, cell in zip(names, cells, strict=True):
             try:

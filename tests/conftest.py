@@ -1,5 +1,6 @@
 import time
 
+import numpy as np
 import pytest
 from fastapi.testclient import TestClient
 
@@ -64,3 +65,43 @@ def job_app():
         return JobClient(create_app(Settings(job_db=str(db), **settings)))
 
     return make
+
+
+# -- a 1,000,000-sample three-axis accelerometer record (issue 21, acceptance 4) --------
+
+#: Samples and sample rate of the record: 1000 s at 1 kHz.
+MILLION_SAMPLES, MILLION_RATE = 1_000_000, 1000.0
+
+
+@pytest.fixture(scope="session")
+def million_sample_record(tmp_path_factory):
+    """A three-axis accelerometer CSV of 1,000,000 samples, as an export would write it:
+    ``t [s],x [g],y [g],z [g]`` (z reads gravity), 5 decimals, about 31 MiB. Returns
+    ``(path, signals)``, ``signals`` the record as :func:`optim.comfort.signals.read_signals`
+    reads it; the CLI, JSON and CSV API tests each compare their metrics with the
+    library's on it (``million_sample_metrics``)."""
+    import pandas as pd
+
+    from optim.comfort.signals import read_signals
+
+    n, fs = MILLION_SAMPLES, MILLION_RATE
+    rng = np.random.default_rng(21)
+    t = np.arange(n) / fs
+    # a 4 Hz vertical ride and a 1.5 Hz pitch-coupled fore-and-aft motion over noise, g
+    x = 0.02 * np.sin(2 * np.pi * 1.5 * t) + rng.normal(0, 0.01, n)
+    y = rng.normal(0, 0.008, n)
+    z = 1.0 + 0.05 * np.sin(2 * np.pi * 4.0 * t) + rng.normal(0, 0.02, n)
+    frame = pd.DataFrame({"t [s]": t, "x [g]": x, "y [g]": y, "z [g]": z}).round(5)
+    path = tmp_path_factory.mktemp("record") / "accelerometer.csv"
+    frame.to_csv(path, index=False)
+    return path, read_signals(path)
+
+
+@pytest.fixture(scope="session")
+def million_sample_metrics(million_sample_record):
+    """The library's ISO 2631-1 health evaluation of :func:`million_sample_record`
+    (8 h daily, the default detrend), the reference of every route to it."""
+    from optim.comfort.exposure import evaluate_axes
+
+    _, sig = million_sample_record
+    return evaluate_axes(sig.channels, sig.sample_rate, purpose="health", offset="detrend")

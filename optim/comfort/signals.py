@@ -3,7 +3,7 @@
 A record is a CSV table (format: [`optim.csvio`][optim.csvio]) whose columns are
 
 * optionally the time, named ``t`` or ``time`` (any case), unit ``s`` (default) or ``ms``;
-  the samples must be uniformly spaced (each step within ``time_tolerance`` of the mean
+  the samples must be uniformly spaced (each step within ``time_tolerance`` of the median
   step) and increasing; the sample rate is ``(n - 1) / (t[-1] - t[0])``;
 * one or more accelerations named (any case) ``x``, ``y``, ``z`` (fore-and-aft, lateral,
   vertical; evaluated with the ISO 2631-1 axis weightings and k factors), or ``signal``
@@ -14,7 +14,7 @@ Units of an acceleration, written in the header (``z [m/s^2]``, ``z (g)``) or gi
 [`read_signals`][optim.comfort.signals.read_signals] for columns without one, are one of
 [`ACCELERATION_UNITS`][optim.comfort.signals.ACCELERATION_UNITS]: ``m/s^2`` (also written
 ``m/s2``, ``m/s²``, ``m s^-2``, ``m*s^-2``, ``m·s^-2``, ``ms^-2``) or standard gravity ``g``
-(also ``g0``, ``gn``, ``g_n``), converted with
+(also ``g0``, ``gn``, ``g_n``), spaces ignored and in any case, converted with
 [`STANDARD_GRAVITY`][optim.comfort.signals.STANDARD_GRAVITY] = 9.80665 m/s^2 (ISO 80000-3).
 Any other unit, or an acceleration with no unit at all, is refused with an
 [`InvalidInputError`][optim.errors.InvalidInputError] naming the column.
@@ -50,7 +50,7 @@ __all__ = [
 #: Standard acceleration of gravity g_n, m/s^2 (ISO 80000-3, CGPM 1901).
 STANDARD_GRAVITY = 9.80665
 
-#: Accepted acceleration units (compared without spaces) and their factor to m/s^2.
+#: Accepted acceleration units (compared without spaces, in any case) and their factor to m/s^2.
 ACCELERATION_UNITS: dict[str, float] = {
     **dict.fromkeys(("m/s^2", "m/s2", "m/s²", "ms^-2", "m*s^-2", "m·s^-2"), 1.0),
     **dict.fromkeys(("g", "g0", "gn", "g_n"), STANDARD_GRAVITY),
@@ -102,7 +102,7 @@ def _factor(name: str, unit: str | None, default: str | None) -> tuple[float, st
             "or a default unit, got none",
             field=name,
         )
-    key = given.replace(" ", "")
+    key = given.replace(" ", "").lower()
     if key not in ACCELERATION_UNITS:
         raise InvalidInputError(
             f"{name}: expected an acceleration unit m/s^2 or g (accepted spellings: "
@@ -123,16 +123,17 @@ def _sample_rate(t: np.ndarray, name: str, table: Table, tolerance: float) -> fl
             f"after {t[i - 1]:.9g} s",
             field=name,
         )
-    mean = (t[-1] - t[0]) / (t.size - 1)
-    off = np.abs(dt - mean) > tolerance * mean
+    step = float(np.median(dt))
+    off = np.abs(dt - step) > tolerance * step
     if off.any():
         i = int(np.argmax(off))
         raise InvalidInputError(
             f"{name}: expected uniform sampling (every step within {tolerance:.3g} of the "
-            f"mean step {mean:.6g} s), got a step of {dt[i]:.6g} s from line "
+            f"median step {step:.6g} s), got a step of {dt[i]:.6g} s from line "
             f"{table.line(i)} to line {table.line(i + 1)}",
             field=name,
         )
+    mean = (t[-1] - t[0]) / (t.size - 1)
     return float(1.0 / mean)
 
 
@@ -156,7 +157,7 @@ def read_signals(
         Unit of the accelerations whose header cell has none (one of
         :data:`ACCELERATION_UNITS`); a unit in the header wins.
     time_tolerance : float, optional
-        Largest relative deviation of a time step from the mean step, dimensionless.
+        Largest relative deviation of a time step from the median step, dimensionless.
 
     Returns
     -------
@@ -180,6 +181,12 @@ def read_signals(
         raise InvalidInputError(
             f"time_tolerance: expected a value in (0, 1), got {time_tolerance}",
             field="time_tolerance",
+        )
+    if units is not None and units.replace(" ", "").lower() not in ACCELERATION_UNITS:
+        raise InvalidInputError(
+            f"units: expected an acceleration unit m/s^2 or g (accepted spellings: "
+            f"{', '.join(ACCELERATION_UNITS)}), got {units!r}",
+            field="units",
         )
     table = read_table(source, min_rows=2)
     time_col = None
@@ -275,7 +282,7 @@ def signals_csv(
     str
         The CSV text.
     """
-    factor = ACCELERATION_UNITS[unit.replace(" ", "")]
+    factor = ACCELERATION_UNITS[unit.replace(" ", "").lower()]
     cols = [np.asarray(v, dtype=float) / factor for v in channels.values()]
     header = [f"{k} [{unit}]" for k in channels]
     fmt = [f"%.{digits}g"] * len(cols)

@@ -2,13 +2,14 @@
 
 from __future__ import annotations
 
-from typing import cast
+from typing import Any, cast
 
 import numpy as np
 
 import optim
 from optim.doe import experiments as exp
 from optim.doe.designs import DesignSpace, Factor, assign_levels
+from optim.doe.measured import array_columns, read_runs
 from optim.doe.rsm import ResponseSurface, sequential_model_ss
 from optim.doe.taguchi import analyse
 from optim.problem.objectives import Objective
@@ -41,7 +42,16 @@ from service.schemas.doe import (
     TaguchiResponse,
 )
 
-__all__ = ["DOE_JOB", "built_design", "prepare_doe", "doe", "anova", "taguchi"]
+__all__ = [
+    "DOE_JOB",
+    "built_design",
+    "prepare_doe",
+    "doe",
+    "anova",
+    "taguchi",
+    "anova_csv_fields",
+    "taguchi_csv_fields",
+]
 
 # -- design of experiments -----------------------------------------------------------
 
@@ -285,6 +295,79 @@ def anova(req: AnovaRequest) -> AnovaResponse:
         else [finite_or_none(v) for v in d.externally_studentized],
         canonical=can,
     )
+
+
+def anova_csv_fields(raw: bytes, params: dict[str, Any]) -> dict[str, Any]:
+    """The JSON body of /v1/anova for measured runs in CSV.
+
+    Parameters
+    ----------
+    raw : bytes
+        The CSV (format: :mod:`optim.doe.measured`): one row per run, factor columns in
+        actual units (or coded with ``coded``) and one response column (``response``,
+        default ``y``, else the last column).
+    params : dict
+        ``response`` (the response column's name), and the body fields ``order`` and
+        ``coded``.
+
+    Returns
+    -------
+    dict
+        The fields of an :class:`~service.schemas.doe.AnovaRequest`. Unless coded, each
+        factor's bounds (coded -1 and +1) are its column's smallest and largest value.
+    """
+    body = {k: v for k, v in params.items() if k != "response"}
+    name = params.get("response")
+    m = read_runs(raw, responses=None if name is None else [name])
+    if m.y.shape[1] != 1:
+        raise optim.InvalidInputError(
+            f"response: expected one response column, got {', '.join(m.responses)}; name it "
+            "with the `response` parameter",
+            field="response",
+        )
+    body["runs"] = m.runs.tolist()
+    body["responses"] = m.y[:, 0].tolist()
+    if not params.get("coded", False):
+        lo, hi = m.runs.min(axis=0), m.runs.max(axis=0)
+        body["factors"] = [
+            {"name": n, "low": float(a), "high": float(b), "units": u}
+            for n, a, b, u in zip(m.factors, lo, hi, m.units, strict=True)
+        ]
+    return body
+
+
+def taguchi_csv_fields(raw: bytes, params: dict[str, Any]) -> dict[str, Any]:
+    """The JSON body of /v1/taguchi for a measured orthogonal-array experiment in CSV.
+
+    Parameters
+    ----------
+    raw : bytes
+        The CSV (format: :mod:`optim.doe.measured`): one row per run in the array's run
+        order, factor columns in actual units, replicate columns ``y1``, ``y2``, ... (or
+        those named by ``responses``).
+    params : dict
+        ``responses`` (response column names), ``array``, ``kind`` and ``pool`` (``auto``,
+        ``none`` or factor names).
+
+    Returns
+    -------
+    dict
+        The fields of a :class:`~service.schemas.doe.TaguchiRequest`: each factor's
+        levels and array column as its values follow the array.
+    """
+    body = {k: v for k, v in params.items() if k != "responses"}
+    if "pool" in body:
+        pool = body["pool"]
+        body["pool"] = "auto" if pool == ["auto"] else None if pool in (["none"], []) else pool
+    array = body.setdefault("array", TaguchiRequest.model_fields["array"].default)
+    m = read_runs(raw, responses=params.get("responses"))
+    columns, levels = array_columns(str(array), m)
+    body["factors"] = [
+        {"name": n, "levels": levels[n], "column": c}
+        for n, c in zip(m.factors, columns, strict=True)
+    ]
+    body["responses"] = m.y.tolist()
+    return body
 
 
 def taguchi(req: TaguchiRequest) -> TaguchiResponse:

@@ -40,7 +40,7 @@ MODULE_LAYERS: dict[str, int] = {
     "errors": 0,
     "jsonable": 0,
     "numerics": 0,
-    "csvio": 0,
+    "csvio": 1,
     "validation": 1,
     "physics.kernel": 0,
     "physics.tree": 0,

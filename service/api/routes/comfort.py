@@ -41,7 +41,7 @@ COMFORT_CSV = CsvBody(
         CsvParam(
             "time_tolerance",
             {"type": "number", "exclusiveMinimum": 0, "exclusiveMaximum": 1, "default": 0.01},
-            "Largest relative deviation of a time step from the mean step, dimensionless.",
+            "Largest relative deviation of a time step from the median step, dimensionless.",
         ),
         param_from_model(ComfortRequest, "weighting"),
         param_from_model(ComfortRequest, "weighted"),
