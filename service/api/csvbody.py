@@ -16,6 +16,7 @@ silently ignored.
 
 from __future__ import annotations
 
+import json
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from typing import Any
@@ -43,7 +44,8 @@ class CsvParam:
         Parameter name.
     schema : dict
         Its JSON schema (``type`` number, integer, boolean, string or array of strings,
-        comma-separated in the query).
+        comma-separated in the query), without a ``default`` (generated clients would send
+        it with JSON bodies, where query parameters are refused).
     description : str
         What it is, with its unit.
     """
@@ -96,6 +98,9 @@ def param_from_model(model: type[BaseModel], name: str, note: str = "") -> CsvPa
     prop = _inline(full["properties"][name], full.get("$defs", {}))
     description = prop.pop("description", "")
     prop.pop("title", None)
+    # No `default` in the spec: a generated client would send it with every JSON body too.
+    if "default" in prop:
+        note = f"{note} Default {json.dumps(prop.pop('default'))}.".strip()
     return CsvParam(name, prop, f"{description} {note}".strip())
 
 

@@ -40,8 +40,9 @@ COMFORT_CSV = CsvBody(
         ),
         CsvParam(
             "time_tolerance",
-            {"type": "number", "exclusiveMinimum": 0, "exclusiveMaximum": 1, "default": 0.01},
-            "Largest relative deviation of a time step from the median step, dimensionless.",
+            {"type": "number", "exclusiveMinimum": 0, "exclusiveMaximum": 1},
+            "Largest relative deviation of a time step from the median step, dimensionless. "
+            "Default 0.01.",
         ),
         param_from_model(ComfortRequest, "weighting"),
         param_from_model(ComfortRequest, "weighted"),
@@ -59,8 +60,10 @@ def comfort(req: ComfortRequest, request: Request, cfg: SettingsDep) -> ComfortR
 
     The body is JSON, or an accelerometer record as `text/csv` (its format under the
     request body's text/csv schema; the JSON body's other fields as query parameters).
-    At most SEATOPT_MAX_SIGNAL_SAMPLES samples; a heavy request (429 beyond
-    SEATOPT_MAX_HEAVY_REQUESTS at once).
+    At most SEATOPT_MAX_SIGNAL_SAMPLES samples and SEATOPT_MAX_BODY_BYTES bytes (a
+    1,000,000-sample three-axis record is about 30 MiB as CSV with a time column, about
+    45 MiB as JSON: over the default 16 MiB, so such records need a raised limit); a
+    heavy request (429 beyond SEATOPT_MAX_HEAVY_REQUESTS at once).
     """
     ops.check_comfort(req, cfg)
     return ops.comfort(req)
