@@ -79,7 +79,7 @@ def million_sample_record(tmp_path_factory):
     ``t [s],x [g],y [g],z [g]`` (z reads gravity), 5 decimals, about 31 MiB. Returns
     ``(path, signals)``, ``signals`` the record as :func:`optim.comfort.signals.read_signals`
     reads it; the CLI, JSON and CSV API tests each compare their metrics with the
-    library's on it (``million_sample_metrics``)."""
+    library's on it (``million_sample_metrics``, ``same_comfort_metrics``)."""
     import pandas as pd
 
     from optim.comfort.signals import read_signals
@@ -105,3 +105,21 @@ def million_sample_metrics(million_sample_record):
 
     _, sig = million_sample_record
     return evaluate_axes(sig.channels, sig.sample_rate, purpose="health", offset="detrend")
+
+
+@pytest.fixture(scope="session")
+def same_comfort_metrics(million_sample_metrics):
+    """``check(body)`` asserts that ``body``, a /v1/comfort answer (the JSON of
+    ``ComfortResponse``, as the API or ``seatopt comfort --json`` gives it), has the
+    library's metrics of :func:`million_sample_record` (relative 1e-9)."""
+    ref = million_sample_metrics
+
+    def check(body: dict) -> None:
+        assert body["dominant_axis"] == ref.dominant_axis
+        assert body["vibration_total_value"] == pytest.approx(ref.vibration_total_value, rel=1e-9)
+        for axis, m in ref.axes.items():
+            got = body["axes"][axis]
+            for key in ("aw", "vdv", "mtvv", "a8", "crest_factor"):
+                assert got[key] == pytest.approx(getattr(m, key), rel=1e-9), (axis, key)
+
+    return check

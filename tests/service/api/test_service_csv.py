@@ -168,18 +168,8 @@ def test_taguchi_of_measured_replicates_in_csv(client):
 # -- acceptance 4: a 1,000,000-sample three-axis record ---------------------------------
 
 
-def assert_same_metrics(body, reference):
-    """A /v1/comfort answer agrees with the library's evaluation of the record."""
-    assert body["dominant_axis"] == reference.dominant_axis
-    assert body["vibration_total_value"] == pytest.approx(reference.vibration_total_value, rel=1e-9)
-    for axis, m in reference.axes.items():
-        got = body["axes"][axis]
-        for key in ("aw", "vdv", "mtvv", "a8", "crest_factor"):
-            assert got[key] == pytest.approx(getattr(m, key), rel=1e-9), (axis, key)
-
-
 def test_a_million_sample_record_through_csv_json_and_the_library(
-    million_sample_record, million_sample_metrics
+    million_sample_record, million_sample_metrics, same_comfort_metrics
 ):
     path, sig = million_sample_record
     raw = path.read_bytes()
@@ -194,11 +184,11 @@ def test_a_million_sample_record_through_csv_json_and_the_library(
     big = TestClient(create_app(Settings(max_body_bytes=128 * 2**20)))
     as_csv = big.post("/v1/comfort", content=raw, headers=CSV)
     assert as_csv.status_code == 200, as_csv.text
-    assert_same_metrics(as_csv.json(), million_sample_metrics)
+    same_comfort_metrics(as_csv.json())
     body = {k: v.tolist() for k, v in sig.channels.items()}
     as_json = big.post("/v1/comfort", json={**body, "sample_rate": sig.sample_rate})
     assert as_json.status_code == 200, as_json.text
-    assert_same_metrics(as_json.json(), million_sample_metrics)
+    same_comfort_metrics(as_json.json())
     # and the metrics are those of the motion written: z's 4 Hz 0.05 g sine over white
     # noise of 0.02 g r.m.s. (flat one-sided PSD to 500 Hz), each through |Wk|
     g = 9.80665
