@@ -9,8 +9,8 @@ Format
 * The separator is taken from the header: a comma, else a semicolon, else a tab. Numbers use a
   decimal point (``1.5``, ``-2e-3``); decimal commas are not read.
 * A header cell is a column name with an optional unit in square brackets or parentheses:
-  ``z [m/s^2]``, ``z (g)``, ``time [s]``; quotes around a cell are removed. What a unit means is
-  for the caller (this module only splits it off).
+  ``z [m/s^2]``, ``z (g)``, ``time [s]``; double quotes around any cell are removed. What a
+  unit means is for the caller (this module only splits it off).
 * Every data cell must be a finite number; an empty cell, a word, ``nan`` or ``inf`` is an
   [`InvalidInputError`][optim.errors.InvalidInputError] naming the column (its ``field``) and
   the line of the file (1-based, counting the header and skipped lines).
@@ -131,14 +131,17 @@ def _first_bad(text: str, start: int, sep: str, names: tuple[str, ...]) -> Inval
                 field=names[len(cells)] if len(cells) < k else "csv",
             )
         for name, cell in zip(names, cells, strict=True):
+            cell = cell.strip().strip('"')
             try:
                 v = float(cell)
             except ValueError:
                 v = None
             if v is None or not np.isfinite(v):
-                what = "an empty cell" if not cell.strip() else repr(cell.strip())
+                what = "an empty cell" if not cell else repr(cell)
+                hint = " (decimal commas are not read: use a point)" if "," in cell else ""
                 return InvalidInputError(
-                    f"{name}: expected a finite number at line {number}, got {what}", field=name
+                    f"{name}: expected a finite number at line {number}, got {what}{hint}",
+                    field=name,
                 )
     return InvalidInputError("csv: expected numeric rows after the header", field="csv")
 
@@ -198,6 +201,7 @@ def read_table(source: Source, *, min_rows: int = 1) -> Table:
                 io.StringIO(body),
                 delimiter=None if sep == "\t" else sep,
                 comments="#",
+                quotechar='"',
                 ndmin=2,
                 dtype=np.float64,
             )

@@ -93,3 +93,11 @@ def test_written_records_read_back():
         np.testing.assert_allclose(sig.channels[k], ch[k], rtol=1e-14, atol=1e-14)
     no_time = read_signals(signals_csv(ch, 250.0, time=False), sample_rate=250.0)
     assert no_time.time is None and no_time.samples == 1000
+
+
+def test_exports_with_a_bom_crlf_and_quotes_read():
+    sig = read_signals(b'\xef\xbb\xbf"t [s]","z [g]"\r\n"0","1"\r\n0.002,2\r\n0.004,3\r\n')
+    assert sig.sample_rate == pytest.approx(500.0, rel=1e-12)
+    np.testing.assert_allclose(sig.channels["z"], np.array([1, 2, 3]) * STANDARD_GRAVITY)
+    with pytest.raises(InvalidInputError, match="line 2, got '1,5' \\(decimal commas"):
+        read_signals("t [s];z [g]\n0;1,5\n0.002;2\n")

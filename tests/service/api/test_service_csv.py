@@ -156,6 +156,13 @@ def test_taguchi_of_measured_replicates_in_csv(client):
     assert r.json()["sn_db"] == pytest.approx(j["sn_db"], rel=1e-12)
     assert r.json()["optimum_levels"] == j["optimum_levels"]
     assert r.json()["values"] == j["values"]
+    unpooled = client.post("/v1/taguchi?array=L8&pool=none", content=text, headers=CSV).json()
+    j_unpooled = client.post(
+        "/v1/taguchi",
+        json={"array": "L8", "factors": factors, "responses": Y.tolist(), "pool": None},
+    ).json()
+    assert [r["pooled"] for r in unpooled["anova"]] == [r["pooled"] for r in j_unpooled["anova"]]
+    assert not any(r["pooled"] for r in unpooled["anova"])
     shuffled = "\n".join([lines[0], lines[2], lines[1], *lines[3:]]) + "\n"
     bad = client.post("/v1/taguchi?array=L8", content=shuffled, headers=CSV)
     # runs 1 and 2 share beam_length's level, so wall_thickness is the one out of order
