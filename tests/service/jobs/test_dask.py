@@ -361,9 +361,8 @@ def test_a_task_whose_api_went_away_stops_computing(cluster):
     """The API holding a job's future disappears (here its client closes; a killed
     API's connection drops the same way): the scheduler releases the task, and the
     computation notices at its next check instead of running on for nobody."""
-    from tests.service.jobs.test_service_jobs import LONG_GA
-
     from service.jobs.dask_executor import DaskExecutor
+    from tests.service.jobs.test_service_jobs import LONG_GA
 
     executor = DaskExecutor(cluster.scheduler_address)
     with distributed.Client(cluster, set_as_default=False) as observer:
