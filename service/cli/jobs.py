@@ -1,44 +1,96 @@
-"""The ``seatopt jobs`` client: submit, watch, get, cancel and list the jobs of a
-running service over HTTP (stdlib only)."""
+"""The ``seatopt jobs`` client: submit, watch, get, cancel and list the jobs of a running
+service over HTTP (httpx), with the service's errors and connection failures explained."""
 
 from __future__ import annotations
 
-import argparse
-import json
 import os
 import sys
-from pathlib import Path
-from typing import get_args
+import time
+from collections.abc import Callable
+from typing import Any, get_args
 
-from service.cli.common import Subparsers, progress_bar
+import click
+
+from service.cli.common import (
+    EXIT_FAILED,
+    EXIT_OK,
+    EXIT_UNREACHABLE,
+    EXIT_USAGE,
+    CliError,
+    OutPath,
+    read_json_argument,
+    write_json,
+)
 from service.operations.registry import JOB_KINDS
 from service.schemas.jobs import JobStatus
 
-__all__ = ["add_jobs"]
+__all__ = ["jobs", "DEFAULT_URL", "summary_rows"]
+
+DEFAULT_URL = "http://127.0.0.1:8000"
+_URL_KEY = "seatopt.url"
 
 
-def _http(method: str, url: str, body: dict | None = None) -> tuple[int, dict, dict]:
-    """One HTTP call to the service: status, JSON body, headers (stdlib only)."""
-    import urllib.error
-    import urllib.request
+def _url_option(f: Callable) -> Callable:
+    return click.option(
+        "--url",
+        default=None,
+        help=f"service URL [default: $SEATOPT_URL or {DEFAULT_URL}]; accepted before or "
+        "after the action",
+    )(f)
 
-    data = None if body is None else json.dumps(body).encode()
-    req = urllib.request.Request(
-        url, data=data, method=method, headers={"content-type": "application/json"}
-    )
+
+def _url(url: str | None) -> str:
+    """The ``--url`` of the action, else of ``jobs``, else $SEATOPT_URL, else the default."""
+    ctx = click.get_current_context()
+    chosen = url or ctx.meta.get(_URL_KEY) or os.environ.get("SEATOPT_URL") or DEFAULT_URL
+    return str(chosen).rstrip("/")
+
+
+def _call(method: str, url: str, body: Any = None) -> tuple[int, Any, dict[str, str]]:
+    """One HTTP call: status, JSON body, headers; a connection failure is a CliError."""
+    import httpx
+
+    base = url.split("/v1/")[0]
     try:
-        with urllib.request.urlopen(req, timeout=30) as r:
-            return r.status, json.loads(r.read() or b"null"), dict(r.headers)
-    except urllib.error.HTTPError as e:
-        return e.code, json.loads(e.read() or b"null"), dict(e.headers)
+        r = httpx.request(method, url, json=body, timeout=30.0)
+    except httpx.ConnectError as exc:
+        raise CliError(
+            f"cannot reach the service at {base} ({exc}): start it with `seatopt serve` "
+            "or point --url (or $SEATOPT_URL) at a running one",
+            EXIT_UNREACHABLE,
+        ) from None
+    except httpx.TimeoutException:
+        raise CliError(
+            f"the service at {base} did not answer in 30 s: check that it is running and "
+            "not overloaded (seatopt jobs list --url ...)",
+            EXIT_UNREACHABLE,
+        ) from None
+    except httpx.HTTPError as exc:
+        raise CliError(
+            f"HTTP error talking to {base} ({exc}): check --url (e.g. {DEFAULT_URL})",
+            EXIT_UNREACHABLE,
+        ) from None
+    try:
+        data = r.json() if r.content else None
+    except ValueError:
+        raise CliError(
+            f"{base} answered {r.status_code} without JSON: is --url the seatopt service?",
+            EXIT_UNREACHABLE,
+        ) from None
+    return r.status_code, data, dict(r.headers)
 
 
-def _fail(status: int, body) -> int:
-    if isinstance(body, dict) and "detail" in body:
-        print(f"seatopt: error {status}: {body['detail']}", file=sys.stderr)
-    else:
-        print(f"seatopt: error {status}: {body}", file=sys.stderr)
-    return 2 if status < 500 else 1
+def _fail(status: int, body: Any, what: str = "") -> CliError:
+    detail = body.get("detail") if isinstance(body, dict) else None
+    detail = detail or str(body)
+    hint = {
+        404: "check the job id (seatopt jobs list)",
+        409: "the job has already finished",
+        422: "fix the field named above",
+        429: "the service is busy: retry later",
+    }.get(status, "see the service's log")
+    code = EXIT_USAGE if status < 500 else EXIT_FAILED
+    return CliError(f"{what}service answered {status}: {detail}: {hint}", code)
 
 
 def _job_line(j: dict) -> str:
@@ -49,119 +101,211 @@ def _job_line(j: dict) -> str:
     )
 
 
-def _watch(url: str, job_id: str, interval: float, output: str | None) -> int:
-    import time
-
-    status, j, _ = _http("GET", f"{url}/v1/jobs/{job_id}")
-    if status != 200:
-        return _fail(status, j)
-    shown = 0
-    with progress_bar(f"{j['kind']} {j['progress']['unit']}", j["progress"]["total"]) as tick:
-        while True:
-            done = j["progress"]["done"]
-            if tick is not None:
-                for _ in range(max(0, done - shown)):
-                    tick(0)
-            shown = max(shown, done)
-            if j["status"] not in ("queued", "running"):
-                break
-            time.sleep(interval)
-            status, j, _ = _http("GET", f"{url}/v1/jobs/{job_id}")
-            if status != 200:
-                return _fail(status, j)
-    print(_job_line(j))
-    return _show(j, output)
-
-
-def _show(j: dict, output: str | None) -> int:
-    if j["status"] == "failed" and j.get("error"):
-        print(f"error: {j['error']['detail']}", file=sys.stderr)
-    if j.get("result") is not None:
-        text = json.dumps(j["result"], indent=2) + "\n"
-        if output:
-            Path(output).write_text(text)
-            print(f"result: {output}")
+def summary_rows(result: Any, prefix: str = "", depth: int = 0) -> list[tuple[str, str]]:
+    """(field, value) rows of a result: scalars as they are, objects one level deep,
+    lists by their length."""
+    rows: list[tuple[str, str]] = []
+    if not isinstance(result, dict):
+        return [(prefix or "result", _cell(result))]
+    for k, v in result.items():
+        name = f"{prefix}{k}"
+        if isinstance(v, dict) and depth < 1:
+            rows.extend(summary_rows(v, name + ".", depth + 1))
         else:
-            sys.stdout.write(text)
-    return 0 if j["status"] == "succeeded" else 1
+            rows.append((name, _cell(v)))
+    return rows
 
 
-def _request_arg(text: str) -> dict:
-    if text == "-":
-        return json.loads(sys.stdin.read())
-    if text.startswith("@"):
-        return json.loads(Path(text[1:]).read_text())
-    return json.loads(text)
+def _cell(v: Any) -> str:
+    if isinstance(v, float):
+        return f"{v:.6g}"
+    if isinstance(v, list):
+        return f"[{len(v)} items]"
+    if isinstance(v, dict):
+        return f"{{{len(v)} fields}}"
+    return str(v)
 
 
-def _jobs(args: argparse.Namespace) -> int:
-    url = args.url.rstrip("/")
-    if args.action == "submit":
-        status, j, headers = _http(
-            "POST", f"{url}/v1/jobs", {"kind": args.kind, "request": _request_arg(args.request)}
-        )
-        if status != 202:
-            return _fail(status, j)
-        print(f"submitted {j['id']} ({headers.get('Location') or headers.get('location')})")
-        if args.watch:
-            return _watch(url, j["id"], args.interval, args.output)
-        return 0
-    if args.action == "watch":
-        return _watch(url, args.id, args.interval, args.output)
-    if args.action == "get":
-        status, j, _ = _http("GET", f"{url}/v1/jobs/{args.id}")
-        if status != 200:
-            return _fail(status, j)
-        print(_job_line(j), file=sys.stderr)
-        return _show(j, args.output)
-    if args.action == "cancel":
-        status, j, _ = _http("DELETE", f"{url}/v1/jobs/{args.id}")
-        if status not in (200, 202):
-            return _fail(status, j)
-        print(_job_line(j))
-        return 0
-    query = f"?limit={args.limit}" + (f"&status={args.status}" if args.status else "")
-    status, page, _ = _http("GET", f"{url}/v1/jobs{query}")
+def _summary(j: dict) -> None:
+    from rich.console import Console
+    from rich.table import Table
+
+    table = Table(title=f"{j['kind']} job {j['id']}: {j['status']}")
+    table.add_column("field")
+    table.add_column("value", overflow="fold")
+    for name, value in summary_rows(j["result"]):
+        table.add_row(name, value)
+    Console(file=sys.stdout, width=max(100, Console().width)).print(table)
+
+
+def _watch(url: str, job_id: str, interval: float) -> dict:
+    status, j, _ = _call("GET", f"{url}/v1/jobs/{job_id}")
     if status != 200:
-        return _fail(status, page)
+        raise _fail(status, j)
+    if not sys.stderr.isatty():
+        while j["status"] in ("queued", "running"):
+            time.sleep(interval)
+            status, j, _ = _call("GET", f"{url}/v1/jobs/{job_id}")
+            if status != 200:
+                raise _fail(status, j)
+        return j
+    from rich.console import Console
+    from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn
+    from rich.progress import TimeRemainingColumn
+
+    with Progress(
+        TextColumn("{task.description}"),
+        BarColumn(),
+        MofNCompleteColumn(),
+        TextColumn("ETA"),
+        TimeRemainingColumn(),
+        console=Console(stderr=True),
+        transient=True,
+    ) as bar:
+        p = j["progress"]
+        task = bar.add_task(f"{j['kind']} {j['status']}: {p['unit']}", total=p["total"] or None)
+        while True:
+            p = j["progress"]
+            bar.update(
+                task,
+                completed=p["done"],
+                total=p["total"] or None,
+                description=f"{j['kind']} {j['status']}: {p['unit']}"
+                + (f" ({j['message']})" if j.get("message") else ""),
+            )
+            if j["status"] not in ("queued", "running"):
+                return j
+            time.sleep(interval)
+            status, j, _ = _call("GET", f"{url}/v1/jobs/{job_id}")
+            if status != 200:
+                raise _fail(status, j)
+
+
+def _finish(j: dict, output: str | None, json_out: str | None, table: bool) -> int:
+    if j["status"] == "failed" and j.get("error"):
+        click.echo(f"seatopt: job failed: {j['error'].get('detail')}", err=True)
+    if j.get("result") is not None:
+        if output:
+            write_json(output, j["result"])
+        if json_out:
+            write_json(json_out, j)
+        if table and json_out != "-":
+            _summary(j)
+    elif json_out:
+        write_json(json_out, j)
+    return EXIT_OK if j["status"] == "succeeded" else EXIT_FAILED
+
+
+_OUTPUT = click.option(
+    "--output",
+    type=OutPath(dash=True),
+    default=None,
+    help="write the result's JSON to FILE ('-': stdout)",
+)
+_JSON = click.option(
+    "--json",
+    "json_out",
+    type=OutPath(dash=True),
+    default=None,
+    help="write the whole job (status, progress, request, result) as JSON to FILE ('-': stdout)",
+)
+_INTERVAL = click.option("--interval", type=click.FloatRange(min=0.01), default=0.5, help="poll interval, s")
+
+
+@click.group("jobs", help="Submit, watch, get, cancel or list the jobs of a running service.")
+@_url_option
+def jobs(url: str | None) -> None:
+    if url:
+        click.get_current_context().meta[_URL_KEY] = url
+
+
+@jobs.command("submit", help="Submit a job: KIND and its request (JSON, @FILE or - for stdin).")
+@click.argument("kind", type=click.Choice(JOB_KINDS))
+@click.argument("request", required=False, default="{}")
+@click.option("--watch", is_flag=True, help="then watch it to the end and show a summary")
+@_OUTPUT
+@_JSON
+@_INTERVAL
+@_url_option
+def submit(kind, request, watch, output, json_out, interval, url) -> int:
+    base = _url(url)
+    body = read_json_argument(request)
+    if not isinstance(body, dict):
+        raise CliError(
+            f"the request must be a JSON object, got {type(body).__name__}: e.g. "
+            '\'{"method": "ga"}\''
+        )
+    status, j, headers = _call("POST", f"{base}/v1/jobs", {"kind": kind, "request": body})
+    if status != 202:
+        raise _fail(status, j)
+    where = headers.get("location") or headers.get("Location")
+    click.echo(f"submitted {j['id']} ({where})", err=json_out == "-" or output == "-")
+    if not watch:
+        if json_out:
+            write_json(json_out, j)
+        return EXIT_OK
+    j = _watch(base, j["id"], interval)
+    click.echo(_job_line(j), err=json_out == "-" or output == "-")
+    return _finish(j, output, json_out, table=output != "-")
+
+
+@jobs.command("watch", help="Show a job's progress until it ends, then a summary of its result.")
+@click.argument("id")
+@_OUTPUT
+@_JSON
+@_INTERVAL
+@_url_option
+def watch(id, output, json_out, interval, url) -> int:
+    j = _watch(_url(url), id, interval)
+    click.echo(_job_line(j), err=json_out == "-" or output == "-")
+    return _finish(j, output, json_out, table=output != "-")
+
+
+@jobs.command("get", help="Print a job's result as JSON (its status line on stderr).")
+@click.argument("id")
+@_OUTPUT
+@_JSON
+@_INTERVAL
+@_url_option
+def get(id, output, json_out, interval, url) -> int:
+    status, j, _ = _call("GET", f"{_url(url)}/v1/jobs/{id}")
+    if status != 200:
+        raise _fail(status, j)
+    click.echo(_job_line(j), err=True)
+    if j["status"] == "failed" and j.get("error"):
+        click.echo(f"seatopt: job failed: {j['error'].get('detail')}", err=True)
+    if json_out:
+        write_json(json_out, j)
+    if j.get("result") is not None:
+        write_json(output or ("-" if not json_out else None), j["result"])
+    return EXIT_OK if j["status"] == "succeeded" else EXIT_FAILED
+
+
+@jobs.command("cancel", help="Cancel a job.")
+@click.argument("id")
+@_url_option
+def cancel(id, url) -> int:
+    status, j, _ = _call("DELETE", f"{_url(url)}/v1/jobs/{id}")
+    if status not in (200, 202):
+        raise _fail(status, j)
+    click.echo(_job_line(j))
+    return EXIT_OK
+
+
+@jobs.command("list", help="List recent jobs.")
+@click.option("--status", default=None, type=click.Choice(get_args(JobStatus)))
+@click.option("--limit", type=click.IntRange(1, 1000), default=20)
+@_JSON
+@_url_option
+def list_(status, limit, json_out, url) -> int:
+    params = f"?limit={limit}" + (f"&status={status}" if status else "")
+    code, page, _ = _call("GET", f"{_url(url)}/v1/jobs{params}")
+    if code != 200:
+        raise _fail(code, page)
+    if json_out:
+        write_json(json_out, page)
+        if json_out == "-":
+            return EXIT_OK
     for j in page["items"]:
-        print(_job_line(j))
-    return 0
-
-
-def add_jobs(sub: Subparsers) -> None:
-    """Add ``jobs`` and its actions."""
-    jb = sub.add_parser("jobs", help="submit, watch, get, cancel or list jobs of a running service")
-    jb.add_argument(
-        "--url",
-        default=os.environ.get("SEATOPT_URL", "http://127.0.0.1:8000"),
-        help="service URL (default $SEATOPT_URL or http://127.0.0.1:8000)",
-    )
-    jsub = jb.add_subparsers(dest="action", required=True)
-    js = jsub.add_parser("submit", help="submit a job")
-    js.add_argument("kind", choices=JOB_KINDS)
-    js.add_argument(
-        "request",
-        nargs="?",
-        default="{}",
-        help="the operation's JSON body, @FILE, or - for stdin (default {})",
-    )
-    js.add_argument("--watch", action="store_true", help="then watch it to the end")
-    for name, help_ in (
-        ("watch", "show progress until the job ends, then its result"),
-        ("get", "print a job's result"),
-        ("cancel", "cancel a job"),
-    ):
-        p = jsub.add_parser(name, help=help_)
-        p.add_argument("id")
-    for p in (js, jsub.choices["watch"], jsub.choices["get"]):
-        p.add_argument("--output", default=None, help="write the result JSON to this file")
-        p.add_argument("--interval", type=float, default=0.5, help="poll interval, s")
-    jl = jsub.add_parser("list", help="list recent jobs")
-    jl.add_argument(
-        "--status",
-        default=None,
-        choices=get_args(JobStatus),
-    )
-    jl.add_argument("--limit", type=int, default=20)
-    jb.set_defaults(func=_jobs)
+        click.echo(_job_line(j))
+    return EXIT_OK

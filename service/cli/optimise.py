@@ -2,160 +2,148 @@
 
 from __future__ import annotations
 
-import argparse
-import json
-from pathlib import Path
+import click
 
 import optim
 from optim.solvers.nlp import DEFAULT_BASINS, DEFAULT_SCREENING, DEFAULT_STARTS
-from service.cli.common import Subparsers, progress_bar
+from service.cli.common import (
+    EXIT_FAILED,
+    EXIT_OK,
+    ROAD_CLASSES,
+    OutPath,
+    counted,
+    report_stream,
+    write_json,
+)
 
-__all__ = ["add_optimise"]
+__all__ = ["optimise"]
 
 
-def _bound_part(text: str) -> str | float:
-    try:
-        return float(text)
-    except ValueError:
-        return text
-
-
-def _optimise(args: argparse.Namespace) -> int:
+@click.command("optimise", help="Optimise the seat design (nlp, ga, rsm-qp, taguchi).")
+@click.option("--method", default="nlp", type=click.Choice(("nlp", "ga", "rsm-qp", "taguchi")))
+@click.option("--preset", default="study-calibrated", type=click.Choice(optim.PRESET_NAMES))
+@click.option(
+    "--objective",
+    default="at_frequency",
+    type=click.Choice(("at_frequency", "band_peak", "weighted_rms", "vdv", "a8")),
+)
+@click.option(
+    "--road-class", default="C", type=click.Choice(ROAD_CLASSES), help="road of comfort objectives"
+)
+@click.option("--speed", type=float, default=20.0, help="m/s, comfort objectives")
+@click.option("--hours", type=float, default=8.0, help="daily exposure, h")
+@click.option("--frequency", type=float, default=4.0, help="target frequency, Hz")
+@click.option(
+    "--band",
+    type=(float, float),
+    default=(0.5, 20.0),
+    metavar="LOW HIGH",
+    help="band of the peak objective, Hz",
+)
+@click.option("--free", default="", help="comma-separated design variables [default: all seven]")
+@click.option(
+    "--bound",
+    type=(str, float, float),
+    multiple=True,
+    metavar="NAME LOW HIGH",
+    help="bounds of a free variable (SI, theta in degrees); repeatable",
+)
+@click.option(
+    "--bounds-only",
+    is_flag=True,
+    help="only the model-validity constraints (like the study's RSM/Taguchi)",
+)
+@click.option("--supported-mass", type=float, default=None, help="load on the isolators, kg")
+@click.option("--seed", type=int, default=0)
+@click.option(
+    "--starts", type=int, default=DEFAULT_STARTS, help="NLP Latin-hypercube starts after screening"
+)
+@click.option(
+    "--basins", type=int, default=DEFAULT_BASINS, help="NLP starts from distinct screened basins"
+)
+@click.option(
+    "--screening",
+    type=int,
+    default=DEFAULT_SCREENING,
+    help="designs screened by the NLP's global phase (0: none)",
+)
+@click.option("--generations", type=int, default=60, help="GA generations")
+@click.option("--pop-size", type=int, default=40, help="GA population")
+@click.option("--time-limit", type=float, default=None, help="solver wall time, s")
+@click.option(
+    "--json",
+    "json_out",
+    type=OutPath(dash=True),
+    default=None,
+    help="write the result as JSON to FILE ('-': stdout)",
+)
+def optimise(
+    method, preset, objective, road_class, speed, hours, frequency, band, free, bound,
+    bounds_only, supported_mass, seed, starts, basins, screening, generations, pop_size,
+    time_limit, json_out,
+) -> int:  # fmt: skip
     import dataclasses
 
     from optim.problem.constraints import ConstraintSettings
     from optim.problem.design_problem import DesignProblem
     from optim.problem.objectives import Objective
-    from optim.solvers.dispatch import optimise, result_dict
+    from optim.solvers.dispatch import optimise as run, result_dict
 
-    preset = optim.get_preset(args.preset)
-    if args.supported_mass is not None:
-        preset = dataclasses.replace(preset, supported_mass=args.supported_mass)
-    free = tuple(args.free.split(",")) if args.free else optim.DESIGN_VARIABLES
-    bounds = {name: (lo, hi) for name, lo, hi in (args.bound or [])}
+    p = optim.get_preset(preset)
+    if supported_mass is not None:
+        p = dataclasses.replace(p, supported_mass=supported_mass)
+    names = tuple(free.split(",")) if free else optim.DESIGN_VARIABLES
     problem = DesignProblem(
-        preset=preset,
-        free=free,
-        bounds=bounds or {},
+        preset=p,
+        free=names,
+        bounds={name: (lo, hi) for name, lo, hi in bound},
         objective=Objective(
-            kind=args.objective,
-            frequency_hz=args.frequency,
-            band_hz=(args.band[0], args.band[1]),
-            road_class=args.road_class,
-            speed=args.speed,
-            daily_duration=args.hours * 3600,
+            kind=objective,
+            frequency_hz=frequency,
+            band_hz=(band[0], band[1]),
+            road_class=road_class,
+            speed=speed,
+            daily_duration=hours * 3600,
         ),
-        settings=ConstraintSettings.model_validity_only()
-        if args.bounds_only
-        else ConstraintSettings(),
+        settings=ConstraintSettings.model_validity_only() if bounds_only else ConstraintSettings(),
     )
-    total = (
-        args.starts + args.basins
-        if args.method == "nlp"
-        else args.generations
-        if args.method == "ga"
-        else None
+    total, unit = (
+        (starts + basins, "starts")
+        if method == "nlp"
+        else (generations, "generations")
+        if method == "ga"
+        else (None, "")
     )
-    with progress_bar(args.method, total) as tick:
-        res = optimise(
+    with counted(f"optimise {method}", unit, total) as tick:
+        res = run(
             problem,
-            args.method,
-            seed=args.seed,
-            starts=args.starts,
-            basins=args.basins,
-            screening=args.screening,
-            generations=args.generations,
-            pop_size=args.pop_size,
-            time_limit=args.time_limit,
+            method,
+            seed=seed,
+            starts=starts,
+            basins=basins,
+            screening=screening,
+            generations=generations,
+            pop_size=pop_size,
+            time_limit=time_limit,
             progress=tick,
         )
-    print(f"{res.method}: {res.status} ({res.message})")
-    print(
+    out = report_stream(json_out)
+
+    def echo(text: str) -> None:
+        click.echo(text, file=out)
+
+    echo(f"{res.method}: {res.status} ({res.message})")
+    echo(
         f"objective: {res.objective_name} = "
         + ("n/a" if res.objective is None else f"{res.objective:.6g}")
     )
     if res.design:
         for n in optim.DESIGN_VARIABLES:
-            print(f"  {optim.DESIGN_SYMBOLS[n]:<6} {n:<18} {res.design[n]:.6g}")
+            echo(f"  {optim.DESIGN_SYMBOLS[n]:<6} {n:<18} {res.design[n]:.6g}")
     active = [c.name for c in res.constraints if c.active]
-    print(f"active constraints: {', '.join(active) or 'none'}")
+    echo(f"active constraints: {', '.join(active) or 'none'}")
     if res.violated:
-        print(f"violated constraints: {', '.join(res.violated)}")
-    print(
-        f"evaluations {res.evaluations}, iterations {res.iterations}, "
-        f"wall time {res.wall_time:.2f} s"
-    )
-    if args.json:
-        Path(args.json).write_text(json.dumps(result_dict(res), indent=2) + "\n")
-        print(f"json: {args.json}")
-    return 0 if res.success else 1
-
-
-def add_optimise(sub: Subparsers) -> None:
-    """Add ``optimise``."""
-    op = sub.add_parser("optimise", help="optimise the design (nlp, ga, rsm-qp, taguchi)")
-    op.add_argument("--method", default="nlp", choices=("nlp", "ga", "rsm-qp", "taguchi"))
-    op.add_argument("--preset", default="study-calibrated", choices=optim.PRESET_NAMES)
-    op.add_argument(
-        "--objective",
-        default="at_frequency",
-        choices=("at_frequency", "band_peak", "weighted_rms", "vdv", "a8"),
-    )
-    op.add_argument(
-        "--road-class",
-        default="C",
-        choices=("A", "B", "C", "D", "E", "F", "G", "H"),
-        help="road of the comfort objectives",
-    )
-    op.add_argument("--speed", type=float, default=20.0, help="m/s, comfort objectives")
-    op.add_argument("--hours", type=float, default=8.0, help="daily exposure, h")
-    op.add_argument("--frequency", type=float, default=4.0, help="target frequency, Hz")
-    op.add_argument(
-        "--band",
-        type=float,
-        nargs=2,
-        default=(0.5, 20.0),
-        metavar=("LOW", "HIGH"),
-        help="band of the peak objective, Hz",
-    )
-    op.add_argument(
-        "--free", default="", help="comma-separated design variables (default all seven)"
-    )
-    op.add_argument(
-        "--bound",
-        nargs=3,
-        action="append",
-        metavar=("NAME", "LOW", "HIGH"),
-        type=_bound_part,
-        help="bounds of a free variable; repeatable",
-    )
-    op.add_argument(
-        "--bounds-only",
-        action="store_true",
-        help="only the model-validity constraints (like the study's RSM/Taguchi)",
-    )
-    op.add_argument("--supported-mass", type=float, default=None, help="load on the isolators, kg")
-    op.add_argument("--seed", type=int, default=0)
-    op.add_argument(
-        "--starts",
-        type=int,
-        default=DEFAULT_STARTS,
-        help="NLP Latin-hypercube starts after the screened ones",
-    )
-    op.add_argument(
-        "--basins",
-        type=int,
-        default=DEFAULT_BASINS,
-        help="NLP starts from distinct basins of the screening sample",
-    )
-    op.add_argument(
-        "--screening",
-        type=int,
-        default=DEFAULT_SCREENING,
-        help="designs screened by the NLP's global phase (0: none)",
-    )
-    op.add_argument("--generations", type=int, default=60, help="GA generations")
-    op.add_argument("--pop-size", type=int, default=40, help="GA population")
-    op.add_argument("--time-limit", type=float, default=None, help="solver wall time, s")
-    op.add_argument("--json", default=None, help="write the result as JSON to this file")
-    op.set_defaults(func=_optimise)
+        echo(f"violated constraints: {', '.join(res.violated)}")
+    echo(f"evaluations {res.evaluations}, iterations {res.iterations}, wall time {res.wall_time:.2f} s")
+    write_json(json_out, result_dict(res))
+    return EXIT_OK if res.success else EXIT_FAILED

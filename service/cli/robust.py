@@ -2,111 +2,126 @@
 
 from __future__ import annotations
 
-import argparse
-import json
-from pathlib import Path
+import click
 
 from optim.jsonable import jsonable
 from service.cli.common import (
-    Subparsers,
-    add_robust_arguments,
-    progress_bar,
-    robust_problem_from_args,
+    EXIT_FAILED,
+    EXIT_OK,
+    OutPath,
+    Steps,
+    report_stream,
+    robust_options,
+    robust_problem_from_options,
+    write_json,
 )
 
-__all__ = ["add_robust", "add_pareto"]
+__all__ = ["robust", "pareto", "robust_steps", "pareto_steps"]
+
+#: Model evaluations one NLP start costs, against one GA individual (the order measured
+#: on the default robust problem: a start's line searches and finite differences).
+NLP_START_COST = 150.0
 
 
-def _robust(args: argparse.Namespace) -> int:
+def robust_steps(o: dict, occupants: int, scenarios: int) -> list[tuple[str, float]]:
+    """The four steps of ``compare_robust`` with their cost in model evaluations."""
+    nlp = o["screening"] + (o.get("starts", 2) + o["basins"]) * NLP_START_COST
+    cells = occupants * scenarios
+    return [
+        ("nominal NLP (one occupant)", nlp * scenarios),
+        (f"robust NLP ({occupants} occupants x {scenarios} roads)", nlp * cells),
+        ("GA baseline", 0.0 if o.get("no_ga") else o["generations"] * o["pop_size"] * cells),
+        ("Taguchi crossed array", 0.0 if o.get("no_taguchi") else 36.0 * cells),
+    ]
+
+
+@click.command(
+    "robust",
+    help="Robust design for a population of occupants on a road mix: nominal vs robust optimum.",
+)
+@robust_options
+@click.option("--starts", type=int, default=2, help="hypercube starts")
+@click.option("--no-ga", is_flag=True, help="skip the GA baseline")
+@click.option("--no-taguchi", is_flag=True, help="skip the crossed array")
+@click.option("--plot", type=OutPath(), default="robust.png", help="PNG path ('' for none)")
+def robust(**o) -> int:
     from optim.robust.comparison import compare_robust
 
-    rp = robust_problem_from_args(args)
-    with progress_bar("robust", 4) as tick:
+    rp = robust_problem_from_options(o)
+    occupants, scenarios = len(rp.population.body_masses), len(rp.scenarios.scenarios)
+    with Steps("robust", robust_steps(o, occupants, scenarios)) as steps:
         c = compare_robust(
             rp,
-            seed=args.seed,
-            starts=args.starts,
-            basins=args.basins,
-            screening=args.screening,
-            ga=not args.no_ga,
-            taguchi=not args.no_taguchi,
-            ga_generations=args.generations,
-            ga_pop_size=args.pop_size,
-            time_limit=args.time_limit,
-            progress=tick,
+            seed=o["seed"],
+            starts=o["starts"],
+            basins=o["basins"],
+            screening=o["screening"],
+            ga=not o["no_ga"],
+            taguchi=not o["no_taguchi"],
+            ga_generations=o["generations"],
+            ga_pop_size=o["pop_size"],
+            time_limit=o["time_limit"],
+            progress=steps,
         )
-    print(c.format())
-    if args.plot:
+    out = report_stream(o["json_out"])
+    click.echo(c.format(), file=out)
+    if o["plot"]:
         from optim.reports.plotting import plot_robust_comparison
 
-        print(f"plot: {plot_robust_comparison(c, args.plot)}")
-    if args.json:
-        Path(args.json).write_text(json.dumps(jsonable(c.as_dict()), indent=2) + "\n")
-        print(f"json: {args.json}")
-    return 0 if c.robust.success else 1
+        click.echo(f"plot: {plot_robust_comparison(c, o['plot'])}", file=out)
+    write_json(o["json_out"], jsonable(c.as_dict()))
+    return EXIT_OK if c.robust.success else EXIT_FAILED
 
 
-def _pareto(args: argparse.Namespace) -> int:
+def pareto_steps(points: int) -> list[tuple[str, float]]:
+    """The anchor optimum (screening and a start) and each epsilon-constrained point (warm
+    started from the last: about a third of the anchor's cost)."""
+    return [("anchor NLP without a travel limit", 3.0)] + [
+        (f"epsilon point {i}/{points}", 1.0) for i in range(1, points + 1)
+    ]
+
+
+@click.command(
+    "pareto", help="Comfort-travel Pareto front: epsilon-constraint NLP and NSGA-II."
+)
+@robust_options
+@click.option("--front-points", type=int, default=8, help="epsilon values")
+@click.option(
+    "--min-ratio",
+    type=float,
+    default=0.02,
+    help="smallest epsilon over the unconstrained optimum's travel",
+)
+@click.option("--plot", type=OutPath(), default="pareto.png", help="PNG path ('' for none)")
+def pareto(**o) -> int:
     from optim.robust.pareto import compare_fronts
 
-    rp = robust_problem_from_args(args)
-    with progress_bar("pareto", args.front_points + 1) as tick:
+    rp = robust_problem_from_options(o)
+    with Steps("pareto", pareto_steps(o["front_points"])) as steps:
         c = compare_fronts(
             rp,
-            points=args.front_points,
-            min_ratio=args.min_ratio,
-            seed=args.seed,
-            screening=args.screening,
-            basins=args.basins,
-            pop_size=args.pop_size,
-            generations=args.generations,
-            progress=tick,
-            time_limit=args.time_limit,
+            points=o["front_points"],
+            min_ratio=o["min_ratio"],
+            seed=o["seed"],
+            screening=o["screening"],
+            basins=o["basins"],
+            pop_size=o["pop_size"],
+            generations=o["generations"],
+            progress=steps,
+            time_limit=o["time_limit"],
         )
-    print(c.format())
-    if args.plot:
+    out = report_stream(o["json_out"])
+    click.echo(c.format(), file=out)
+    if o["plot"]:
         from optim.reports.plotting import plot_pareto
 
-        out = plot_pareto(
+        png = plot_pareto(
             {"epsilon-constraint NLP": c.front.F, "NSGA-II": c.nsga2.F},
-            args.plot,
+            o["plot"],
             reference=c.reference,
             xlabel=f"{rp.measure} {rp.base.objective.kind}",
             title=rp.objective.describe(),
         )
-        print(f"plot: {out}")
-    if args.json:
-        Path(args.json).write_text(json.dumps(jsonable(c.as_dict()), indent=2) + "\n")
-        print(f"json: {args.json}")
-    return 0 if not c.violations else 1
-
-
-def add_robust(sub: Subparsers) -> None:
-    """Add ``robust``: nominal vs robust optimum for a population on a road mix."""
-    rb = sub.add_parser(
-        "robust",
-        help="robust design for a population of occupants on a road mix; nominal vs robust optimum",
-    )
-    add_robust_arguments(rb)
-    rb.add_argument("--starts", type=int, default=2, help="hypercube starts")
-    rb.add_argument("--no-ga", action="store_true", help="skip the GA baseline")
-    rb.add_argument("--no-taguchi", action="store_true", help="skip the crossed array")
-    rb.add_argument("--plot", default="robust.png", help="PNG path ('' for none)")
-    rb.set_defaults(func=_robust)
-
-
-def add_pareto(sub: Subparsers) -> None:
-    """Add ``pareto``: the comfort-travel front, epsilon-constraint NLP and NSGA-II."""
-    pa = sub.add_parser(
-        "pareto", help="comfort-travel Pareto front: epsilon-constraint NLP and NSGA-II"
-    )
-    add_robust_arguments(pa)
-    pa.add_argument("--front-points", type=int, default=8, help="epsilon values")
-    pa.add_argument(
-        "--min-ratio",
-        type=float,
-        default=0.02,
-        help="smallest epsilon over the unconstrained optimum's travel",
-    )
-    pa.add_argument("--plot", default="pareto.png", help="PNG path ('' for none)")
-    pa.set_defaults(func=_pareto)
+        click.echo(f"plot: {png}", file=out)
+    write_json(o["json_out"], jsonable(c.as_dict()))
+    return EXIT_OK if not c.violations else EXIT_FAILED

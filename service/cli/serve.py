@@ -2,34 +2,72 @@
 
 from __future__ import annotations
 
-import argparse
 import json
 import os
 import sys
 from pathlib import Path
 
-from service.cli.common import Subparsers
+import click
 
-__all__ = ["add_serve", "add_openapi", "record_examples"]
+from service.cli.common import CliError, OutPath
+
+__all__ = ["serve", "openapi", "record_examples"]
 
 
-def _serve(args: argparse.Namespace) -> int:
+@click.command("serve", help="Run the HTTP service.")
+@click.option(
+    "--host",
+    default=lambda: os.environ.get("SEATOPT_HOST", "127.0.0.1"),
+    show_default="$SEATOPT_HOST or 127.0.0.1",
+    help="address",
+)
+@click.option(
+    "--port",
+    type=click.IntRange(0, 65535),
+    default=lambda: int(os.environ.get("SEATOPT_PORT", "8000")),
+    show_default="$SEATOPT_PORT or 8000",
+    help="port",
+)
+@click.option(
+    "--dask-scheduler",
+    default=None,
+    metavar="ADDR",
+    help="run jobs on this Dask cluster, tcp://host:port [default: $SEATOPT_DASK_SCHEDULER, "
+    "else local worker processes]",
+)
+@click.option(
+    "--job-db",
+    default=None,
+    metavar="PATH_OR_URL",
+    help="job store: SQLite file or postgresql:// URL [default: $SEATOPT_JOB_DB]",
+)
+def serve(host, port, dask_scheduler, job_db) -> int:
     import uvicorn
 
     from service.app import create_app
     from service.config import SettingsError, load_settings
 
     overrides = {}
-    if args.dask_scheduler:
-        overrides["dask_scheduler"] = args.dask_scheduler
-    if args.job_db:
-        overrides["job_db"] = args.job_db
+    if dask_scheduler:
+        overrides["dask_scheduler"] = dask_scheduler
+    if job_db:
+        overrides["job_db"] = job_db
     try:
         settings = load_settings(**overrides)
     except SettingsError as exc:
-        print(f"seatopt: {exc}", file=sys.stderr)
-        return 2
-    uvicorn.run(create_app(settings), host=args.host, port=args.port, timeout_graceful_shutdown=5)
+        raise CliError(f"{exc}: fix the setting or its SEATOPT_ environment variable") from None
+    try:
+        import socket
+
+        with socket.socket() as probe:
+            probe.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
+            probe.bind((host, port))
+    except OSError as exc:
+        raise CliError(
+            f"cannot listen on {host}:{port} ({exc.strerror}): stop what uses the port or "
+            "choose another with --port"
+        ) from None
+    uvicorn.run(create_app(settings), host=host, port=port, timeout_graceful_shutdown=5)
     return 0
 
 
@@ -99,58 +137,26 @@ def record_examples(path: Path | None = None) -> None:
     path.write_text(json.dumps(out, indent=1, sort_keys=True) + "\n")
 
 
-def _openapi(args: argparse.Namespace) -> int:
+@click.command("openapi", help="Print or write the service's OpenAPI spec.")
+@click.option(
+    "--output", type=OutPath(dash=True), default=None, help="file to write ('-' or none: stdout)"
+)
+@click.option(
+    "--record-examples",
+    "record",
+    is_flag=True,
+    help="first run every request example through the app and record its "
+    "response examples (service/api/examples.json)",
+)
+def openapi(output, record: bool) -> int:
     from service.app import create_app
 
-    if args.record_examples:
+    if record:
         record_examples()
 
     text = json.dumps(create_app().openapi(), indent=2, sort_keys=True) + "\n"
-    if args.output:
-        Path(args.output).write_text(text)
+    if output and output != "-":
+        Path(output).write_text(text)
     else:
         sys.stdout.write(text)
     return 0
-
-
-def add_serve(sub: Subparsers) -> None:
-    """Add ``serve``."""
-    sv = sub.add_parser("serve", help="run the HTTP service")
-    sv.add_argument(
-        "--host",
-        default=os.environ.get("SEATOPT_HOST", "127.0.0.1"),
-        help="address (default $SEATOPT_HOST or 127.0.0.1)",
-    )
-    sv.add_argument(
-        "--port",
-        type=int,
-        default=int(os.environ.get("SEATOPT_PORT", "8000")),
-        help="port (default $SEATOPT_PORT or 8000)",
-    )
-    sv.add_argument(
-        "--dask-scheduler",
-        default=None,
-        metavar="ADDR",
-        help="run jobs on this Dask cluster, tcp://host:port (default "
-        "$SEATOPT_DASK_SCHEDULER, else local worker processes)",
-    )
-    sv.add_argument(
-        "--job-db",
-        default=None,
-        metavar="PATH_OR_URL",
-        help="job store: SQLite file or postgresql:// URL (default $SEATOPT_JOB_DB)",
-    )
-    sv.set_defaults(func=_serve)
-
-
-def add_openapi(sub: Subparsers) -> None:
-    """Add ``openapi``."""
-    oa = sub.add_parser("openapi", help="print or write the OpenAPI spec")
-    oa.add_argument("--output", default=None)
-    oa.add_argument(
-        "--record-examples",
-        action="store_true",
-        help="first run every request example through the app and record its "
-        "response examples (service/api/examples.json)",
-    )
-    oa.set_defaults(func=_openapi)

@@ -2,60 +2,76 @@
 
 from __future__ import annotations
 
-import argparse
-import sys
 from pathlib import Path
 
-from service.cli.common import Subparsers, progress_bar
+import click
 
-__all__ = ["add_study"]
+from service.cli.common import EXIT_FAILED, EXIT_OK, Steps
+
+__all__ = ["study", "STUDY_STEP_COSTS"]
+
+#: The steps ``run_study`` reports, with their wall time in seconds on the default study as
+#: measured on a 2-core machine (their ratios weight the progress bar and its ETA).
+STUDY_STEP_COSTS = (
+    ("baseline of each preset", 0.6),
+    ("directional checks", 0.3),
+    ("response surface (CCD)", 0.4),
+    ("Taguchi L8", 0.2),
+    ("NLP 4 Hz, bounds only", 1.5),
+    ("GA 4 Hz, bounds only", 1.0),
+    ("NLP 4 Hz, constrained", 1.5),
+    ("GA 4 Hz, constrained", 1.0),
+    ("NLP band peak, constrained", 1.5),
+    ("NLP A(8) class C, constrained", 2.5),
+)
 
 
-def _study(args: argparse.Namespace) -> int:
+@click.command("study", help="Run the whole study on built-in defaults.")
+@click.option(
+    "--output-dir",
+    default="seatopt-study",
+    help="where plots go ('' for none; created if missing)",
+)
+@click.option(
+    "--markdown",
+    default=None,
+    metavar="FILE",
+    type=click.Path(exists=True, dir_okay=False),
+    help="write the study's tables into the marked sections of FILE "
+    "(e.g. docs/fidelity.md; markers <!-- seatopt:NAME:begin/end -->)",
+)
+@click.option(
+    "--check",
+    is_flag=True,
+    help="with --markdown: only check that FILE is current (exit 1 if not)",
+)
+def study(output_dir, markdown, check) -> int:
     from optim.reports.study import STUDY_STEPS, run_study
 
-    with progress_bar("study", STUDY_STEPS) as tick:
-        report = run_study(args.output_dir or None, progress=tick)
-    print(report.format())
-    if args.markdown:
+    assert len(STUDY_STEP_COSTS) == STUDY_STEPS
+    with Steps("study", STUDY_STEP_COSTS) as steps:
+        report = run_study(output_dir or None, progress=steps)
+    click.echo(report.format())
+    if markdown:
         from optim.reports.markdown import fill_sections, stale_sections, study_sections
 
-        path = Path(args.markdown)
+        path = Path(markdown)
         text = path.read_text()
         sections = study_sections(report)
         stale = stale_sections(text, sections)
-        if args.check:
+        if check:
             if stale:
-                print(
+                click.echo(
                     f"{path}: stale sections: {', '.join(stale)} (run seatopt study "
                     f"--markdown {path})",
-                    file=sys.stderr,
+                    err=True,
                 )
-                return 1
-            print(f"{path}: every generated section is current")
-            return 0
+                return EXIT_FAILED
+            click.echo(f"{path}: every generated section is current")
+            return EXIT_OK
         path.write_text(fill_sections(text, sections))
-        print(
+        click.echo(
             f"{path}: wrote sections {', '.join(sections)}"
             + (f" (changed: {', '.join(stale)})" if stale else " (unchanged)")
         )
-    return 0
-
-
-def add_study(sub: Subparsers) -> None:
-    """Add ``study``."""
-    st = sub.add_parser("study", help="run the whole study on built-in defaults")
-    st.add_argument("--output-dir", default="seatopt-study", help="where plots go ('' for none)")
-    st.add_argument(
-        "--markdown",
-        default=None,
-        metavar="FILE",
-        help="write the study's tables into the marked sections of FILE "
-        "(e.g. README.md; markers <!-- seatopt:NAME:begin/end -->)",
-    )
-    st.add_argument(
-        "--check",
-        action="store_true",
-        help="with --markdown: only check that FILE is current (exit 1 if not)",
-    )
-    st.set_defaults(func=_study)
+    return EXIT_OK

@@ -3,80 +3,80 @@ scenarios, in this process or on a Dask cluster (``--scheduler``), to Parquet.""
 
 from __future__ import annotations
 
-import argparse
 import json
+
+import click
 
 from optim.robust.sweep import SAMPLERS, sample_design, sweep
 from service.cli.common import (
-    Subparsers,
-    add_robust_arguments,
-    progress_bar,
-    robust_problem_from_args,
+    EXIT_OK,
+    EXIT_USAGE,
+    CliError,
+    OutPath,
+    counted,
+    robust_options,
+    robust_problem_from_options,
 )
 
-__all__ = ["add_sweep"]
+__all__ = ["sweep_command"]
 
 
-def _sweep(args: argparse.Namespace) -> int:
-    rp = robust_problem_from_args(args)
-    U = sample_design(len(rp.free), args.sampler, args.designs, seed=args.seed, levels=args.levels)
+@click.command(
+    "sweep",
+    help="Evaluate a sample of the design space x occupants x scenarios to Parquet "
+    "(locally or on a Dask cluster).",
+)
+@robust_options
+@click.option("--sampler", default="lhs", type=click.Choice(SAMPLERS))
+@click.option("--designs", type=int, default=1024, help="runs of lhs and sobol")
+@click.option("--levels", type=int, default=3, help="levels of factorial (2 or 3)")
+@click.option("--chunk-size", type=int, default=256, help="designs per chunk (task)")
+@click.option("--output", type=OutPath(), default="sweep.parquet", help="Parquet file")
+@click.option(
+    "--scheduler",
+    default=None,
+    metavar="ADDR",
+    help="Dask scheduler (tcp://host:port) [default: this process]",
+)
+def sweep_command(**o) -> int:
+    rp = robust_problem_from_options(o)
+    U = sample_design(len(rp.free), o["sampler"], o["designs"], seed=o["seed"], levels=o["levels"])
     client = None
-    if args.scheduler:
-        import sys
-
+    if o["scheduler"]:
         from service.jobs.dask_executor import connect
 
         try:
-            client = connect(args.scheduler)
+            client = connect(o["scheduler"])
         except (ImportError, OSError) as exc:
-            print(f"seatopt: error: --scheduler {args.scheduler}: {exc}", file=sys.stderr)
-            return 2
+            raise CliError(
+                f"--scheduler {o['scheduler']}: {exc}: start the scheduler or drop --scheduler",
+                EXIT_USAGE,
+            ) from None
     try:
-        total = -(-len(U) // args.chunk_size)
-        with progress_bar("sweep", total) as tick:
+        total = -(-len(U) // o["chunk_size"])
+        with counted("sweep", "chunks", total) as tick:
             res = sweep(
                 rp,
                 U,
-                chunk_size=args.chunk_size,
+                chunk_size=o["chunk_size"],
                 executor=client or "local",
-                path=args.output,
+                path=o["output"],
                 keep=False,
                 progress=tick,
             )
     finally:
         if client is not None:
             client.close()
-    print(
-        json.dumps(
-            {
-                "path": res.path,
-                "rows": res.rows,
-                "designs": res.designs,
-                "chunks": res.chunks,
-                "feasible": res.feasible,
-            }
-        )
-    )
-    return 0
+    summary = {
+        "path": res.path,
+        "rows": res.rows,
+        "designs": res.designs,
+        "chunks": res.chunks,
+        "feasible": res.feasible,
+    }
+    click.echo(json.dumps(summary))
+    if o["json_out"]:
+        from service.cli.common import write_json
 
-
-def add_sweep(sub: Subparsers) -> None:
-    """Add ``sweep`` to the ``seatopt`` subcommands."""
-    sw = sub.add_parser(
-        "sweep",
-        help="evaluate a sample of the design space x occupants x scenarios to Parquet "
-        "(locally or on a Dask cluster)",
-    )
-    add_robust_arguments(sw)
-    sw.add_argument("--sampler", default="lhs", choices=SAMPLERS)
-    sw.add_argument("--designs", type=int, default=1024, help="runs of lhs and sobol")
-    sw.add_argument("--levels", type=int, default=3, help="levels of factorial (2 or 3)")
-    sw.add_argument("--chunk-size", type=int, default=256, help="designs per chunk (task)")
-    sw.add_argument("--output", default="sweep.parquet", help="Parquet file")
-    sw.add_argument(
-        "--scheduler",
-        default=None,
-        metavar="ADDR",
-        help="Dask scheduler (tcp://host:port); default: this process",
-    )
-    sw.set_defaults(func=_sweep)
+        write_json(o["json_out"], summary)
+    return EXIT_OK

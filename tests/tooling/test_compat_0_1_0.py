@@ -8,8 +8,7 @@ and the command line's commands.
 
 from __future__ import annotations
 
-import argparse
-
+import click
 import pytest
 
 import optim
@@ -48,15 +47,16 @@ def test_the_public_face_of_0_1_0_is_all_there():
         assert getattr(optim, name) is not None, name
 
 
-def _subcommands(parser: argparse.ArgumentParser) -> dict[str, argparse.ArgumentParser]:
-    action = next(a for a in parser._actions if isinstance(a, argparse._SubParsersAction))
-    return dict(action.choices)
+def _subcommands(group: click.Group) -> dict[str, click.Command]:
+    return dict(group.commands)
 
 
 def test_the_commands_of_0_1_0_are_all_there():
-    commands = _subcommands(build_parser())
+    commands = _subcommands(build_parser().command)
     assert COMMANDS_0_1_0 <= set(commands)
-    assert JOBS_COMMANDS_0_1_0 <= set(_subcommands(commands["jobs"]))
+    jobs = commands["jobs"]
+    assert isinstance(jobs, click.Group)
+    assert JOBS_COMMANDS_0_1_0 <= set(_subcommands(jobs))
 
 
 @pytest.mark.parametrize(

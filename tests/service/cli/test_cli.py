@@ -113,4 +113,5 @@ def test_jobs_submit_offers_every_job_kind_of_the_service(capsys):
         assert parser.parse_args(["jobs", "submit", kind]).kind == kind
     with pytest.raises(SystemExit):
         parser.parse_args(["jobs", "submit", "no-such-kind"])
-    assert "invalid choice: 'no-such-kind'" in capsys.readouterr().err
+    err = capsys.readouterr().err
+    assert "'no-such-kind' is not one of" in err and "robust" in err

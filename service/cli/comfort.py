@@ -1,0 +1,159 @@
+"""The ``seatopt comfort`` command: ISO 2631-1 evaluation of measured accelerations."""
+
+from __future__ import annotations
+
+from typing import Any, get_args
+
+import click
+import numpy as np
+
+from optim.comfort.exposure import Purpose
+from optim.comfort.metrics import OffsetMode, Weighting
+from service.cli.common import (
+    EXIT_OK,
+    CliError,
+    OutPath,
+    read_json_argument,
+    report_stream,
+    validated,
+    write_json,
+)
+from service.cli.tables import print_table, read_csv
+
+__all__ = ["comfort_command", "comfort_body_from_csv"]
+
+_TIME = ("t", "time")
+_AXES = ("x", "y", "z")
+
+
+def comfort_body_from_csv(path: str, sample_rate: float | None) -> dict[str, Any]:
+    """The /v1/comfort body of a CSV file: a time column (s) or ``sample_rate``; columns
+    ``x``, ``y``, ``z`` (any of them), or one other column as ``signal``; m/s^2 unless the
+    header says ``[g]`` or ``[mg]``."""
+    csv = read_csv(path)
+    body: dict[str, Any] = {}
+    time = next((n for n in _TIME if n in csv.columns), None)
+    if time is not None:
+        steps = np.diff(csv.columns[time])
+        if len(steps) == 0 or not np.all(steps > 0):
+            raise CliError(f"{path}: the {time!r} column must increase from row to row")
+        rate = 1.0 / float(np.median(steps))
+        if sample_rate is not None and abs(rate - sample_rate) > 1e-6 * sample_rate:
+            raise CliError(
+                f"{path}: the time column says {rate:g} Hz but --sample-rate is "
+                f"{sample_rate:g}: drop one of them"
+            )
+        body["sample_rate"] = rate
+    elif sample_rate is not None:
+        body["sample_rate"] = sample_rate
+    else:
+        raise CliError(
+            f"{path}: no time column ('time' or 't', s): add one or give --sample-rate HZ"
+        )
+    axes = [a for a in _AXES if a in csv.columns]
+    others = [n for n in csv.names if n not in _TIME and n not in _AXES]
+    if axes:
+        for a in axes:
+            body[a] = csv.columns[a].tolist()
+    elif len(others) == 1:
+        body["signal"] = csv.columns[others[0]].tolist()
+    else:
+        raise CliError(
+            f"{path}: expected columns x, y, z (any of them) or one signal column, got "
+            f"{', '.join(csv.names)}: rename the accelerometer's columns"
+        )
+    return body
+
+
+@click.command(
+    "comfort",
+    help="ISO 2631-1 evaluation of measured accelerations (a_w, VDV, MTVV, A(8), "
+    "health guidance): from --csv FILE or the /v1/comfort body (REQUEST: JSON, @FILE or -).",
+)
+@click.argument("request", required=False, default=None)
+@click.option(
+    "--csv",
+    "csv_path",
+    type=click.Path(dir_okay=False),
+    default=None,
+    metavar="FILE",
+    help="accelerations: a time column [s] or --sample-rate; columns x, y, z or one "
+    "signal; m/s^2 unless the header says [g] or [mg] (e.g. 'time [s],z [g]')",
+)
+@click.option(
+    "--sample-rate", type=float, default=None, help="Hz, when the CSV has no time column"
+)
+@click.option(
+    "--weighting",
+    type=click.Choice(get_args(Weighting)),
+    default=None,
+    help="weighting of a single signal [default: Wk]",
+)
+@click.option(
+    "--purpose",
+    type=click.Choice(get_args(Purpose)),
+    default=None,
+    help="with x, y, z: weightings and k factors [default: health]",
+)
+@click.option(
+    "--offset",
+    type=click.Choice(get_args(OffsetMode)),
+    default=None,
+    help="offset removal before weighting [default: detrend]",
+)
+@click.option("--hours", type=float, default=None, help="daily exposure, h [default: 8]")
+@click.option(
+    "--json",
+    "json_out",
+    type=OutPath(dash=True),
+    default=None,
+    help="write the API's response JSON to FILE ('-': stdout)",
+)
+def comfort_command(
+    request, csv_path, sample_rate, weighting, purpose, offset, hours, json_out
+) -> int:
+    from service.operations.comfort import comfort
+    from service.schemas.comfort import ComfortRequest
+
+    body: dict[str, Any] = {}
+    if request:
+        given = read_json_argument(request)
+        if not isinstance(given, dict):
+            raise CliError("the request must be a JSON object with `signal` or `x`, `y`, `z`")
+        body.update(given)
+    if csv_path:
+        body.update(comfort_body_from_csv(csv_path, sample_rate))
+    elif sample_rate is not None:
+        body["sample_rate"] = sample_rate
+    for key, value in (
+        ("weighting", weighting),
+        ("purpose", purpose),
+        ("offset", offset),
+        ("daily_duration_h", hours),
+    ):
+        if value is not None:
+            body[key] = value
+    if not any(k in body for k in ("signal", *_AXES)):
+        raise CliError("no accelerations: give --csv FILE or a request with `signal` or x, y, z")
+    res = comfort(validated(ComfortRequest, body))
+    out = report_stream(json_out)
+    rows = [("overall", res.weighting, res.aw, res.vdv, res.mtvv, res.a8)]
+    for axis, m in (res.axes or {}).items():
+        rows.append((axis, m.weighting, m.aw, m.vdv, m.mtvv, m.a8))
+    print_table(
+        "ISO 2631-1 metrics",
+        ["factor", "weighting", "a_w m/s^2", "VDV m/s^1.75", "MTVV m/s^2", "A(8) m/s^2"],
+        rows,
+        out,
+    )
+    if res.vibration_total_value is not None:
+        click.echo(
+            f"vibration total value {res.vibration_total_value:.4g} m/s^2 "
+            f"(dominant axis {res.dominant_axis})",
+            file=out,
+        )
+    click.echo(f"comfort: {', '.join(res.comfort)}", file=out)
+    if res.hours_to_action is not None:
+        click.echo(f"EU action value after {res.hours_to_action:.3g} h", file=out)
+    write_json(json_out, res.model_dump(mode="json"))
+    return EXIT_OK
