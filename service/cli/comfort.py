@@ -137,12 +137,12 @@ def comfort_command(
         raise CliError("no accelerations: give --csv FILE or a request with `signal` or x, y, z")
     res = comfort(validated(ComfortRequest, body))
     out = report_stream(json_out)
-    rows = [("overall", res.weighting, res.aw, res.vdv, res.mtvv, res.a8)]
-    for axis, m in (res.axes or {}).items():
-        rows.append((axis, m.weighting, m.aw, m.vdv, m.mtvv, m.a8))
+    rows = [(axis, m.weighting, m.aw, m.vdv, m.mtvv, m.a8) for axis, m in (res.axes or {}).items()]
+    if not rows:
+        rows = [("signal", res.weighting, res.aw, res.vdv, res.mtvv, res.a8)]
     print_table(
         "ISO 2631-1 metrics",
-        ["factor", "weighting", "a_w m/s^2", "VDV m/s^1.75", "MTVV m/s^2", "A(8) m/s^2"],
+        ["axis", "weighting", "a_w m/s^2", "VDV m/s^1.75", "MTVV m/s^2", "A(8) m/s^2"],
         rows,
         out,
     )

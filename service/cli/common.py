@@ -142,8 +142,8 @@ def read_json_argument(text: str, what: str = "request") -> Any:
         source = str(path)
         if not path.is_file():
             raise CliError(
-                f"{what} file {str(path)!r} not found: give an existing JSON file after @ "
-                f"(e.g. @{path.name if path.name else 'request.json'} in the current folder)"
+                f"{what} file {str(path)!r} not found (from {Path.cwd()}): give the path of "
+                "an existing JSON file after @, or the JSON itself"
             )
         raw = path.read_text()
     else:
@@ -345,7 +345,9 @@ def robust_options(f: Callable) -> Callable:
         click.option(
             "--cushion-stroke", type=float, default=0.025, help="cushion compression range, m"
         ),
-        click.option("--free", default="", help="comma-separated design variables [default: all]"),
+        click.option(
+            "--free", default="", show_default="all", help="comma-separated design variables"
+        ),
         click.option("--seed", type=int, default=0),
         click.option("--basins", type=int, default=3, help="screened starts"),
         click.option(

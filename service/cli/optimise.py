@@ -40,7 +40,9 @@ __all__ = ["optimise"]
     metavar="LOW HIGH",
     help="band of the peak objective, Hz",
 )
-@click.option("--free", default="", help="comma-separated design variables [default: all seven]")
+@click.option(
+    "--free", default="", show_default="all seven", help="comma-separated design variables"
+)
 @click.option(
     "--bound",
     type=(str, float, float),

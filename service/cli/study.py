@@ -38,7 +38,7 @@ STUDY_STEP_COSTS = (
     metavar="FILE",
     type=click.Path(exists=True, dir_okay=False),
     help="write the study's tables into the marked sections of FILE "
-    "(e.g. docs/fidelity.md; markers <!-- seatopt:NAME:begin/end -->)",
+    "(e.g. docs/fidelity.md, between its seatopt:NAME:begin/end comment markers)",
 )
 @click.option(
     "--check",

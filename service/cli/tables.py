@@ -74,7 +74,8 @@ def read_csv(path: str) -> Csv:
             data = np.loadtxt(fh, delimiter=delimiter, comments="#", ndmin=2)
         except ValueError as exc:
             raise CliError(
-                f"{path}: {exc}: every row below the header must hold {len(names)} numbers"
+                f"{path}: {str(exc).rstrip('.')}: every row below the header must hold "
+                f"{len(names)} numbers"
             ) from None
     if data.size == 0:
         raise CliError(f"{path}: no rows below the header")
@@ -104,7 +105,7 @@ def print_table(
 
     table = Table(title=title)
     for c in columns:
-        table.add_column(c, justify="right" if c not in ("source", "factor", "term") else "left")
+        table.add_column(c, justify="right" if c not in ("source", "factor", "term", "axis") else "left")
     for r in rows:
         table.add_row(*(_fmt(v) for v in r))
     Console(file=file or sys.stdout, width=max(100, Console().width)).print(table)
