@@ -80,9 +80,7 @@ def comfort_body_from_csv(path: str, sample_rate: float | None) -> dict[str, Any
     help="accelerations: a time column [s] or --sample-rate; columns x, y, z or one "
     "signal; m/s^2 unless the header says [g] or [mg] (e.g. 'time [s],z [g]')",
 )
-@click.option(
-    "--sample-rate", type=float, default=None, help="Hz, when the CSV has no time column"
-)
+@click.option("--sample-rate", type=float, default=None, help="Hz, when the CSV has no time column")
 @click.option(
     "--weighting",
     type=click.Choice(get_args(Weighting)),

@@ -154,7 +154,7 @@ def read_json_argument(text: str, what: str = "request") -> Any:
         raise CliError(
             f"the {what} from {source} is not valid JSON ({exc.msg} at line {exc.lineno} "
             f"column {exc.colno}): quote names with double quotes, e.g. "
-            "'{\"method\": \"ga\"}', or pass @FILE"
+            '\'{"method": "ga"}\', or pass @FILE'
         ) from None
 
 
@@ -260,8 +260,13 @@ def counted(title: str, unit: str, total: int | None) -> Iterator[Callable[[int]
         yield None
         return
     from rich.console import Console
-    from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn
-    from rich.progress import TimeRemainingColumn
+    from rich.progress import (
+        BarColumn,
+        MofNCompleteColumn,
+        Progress,
+        TextColumn,
+        TimeRemainingColumn,
+    )
 
     with Progress(
         TextColumn(f"{title}: {unit}"),
@@ -309,9 +314,7 @@ class ScenarioType(click.ParamType):
 def robust_options(f: Callable) -> Callable:
     """The robust problem's options, the seed, the solvers' budgets and ``--json``."""
     options = [
-        click.option(
-            "--preset", default="study-calibrated", type=click.Choice(optim.PRESET_NAMES)
-        ),
+        click.option("--preset", default="study-calibrated", type=click.Choice(optim.PRESET_NAMES)),
         click.option("--objective", default="a8", type=click.Choice(OBJECTIVE_KINDS)),
         click.option(
             "--measure",
@@ -360,7 +363,10 @@ def robust_options(f: Callable) -> Callable:
         click.option("--pop-size", type=int, default=40, help="GA / NSGA-II population"),
         click.option("--time-limit", type=float, default=None, help="per solver, s"),
         click.option(
-            "--json", "json_out", type=OutPath(dash=True), default=None,
+            "--json",
+            "json_out",
+            type=OutPath(dash=True),
+            default=None,
             help="write the result as JSON to FILE ('-': stdout)",
         ),  # fmt: skip
     ]
@@ -375,7 +381,9 @@ def robust_problem_from_options(o: dict[str, Any]) -> RobustProblem:
     dist = DEFAULT_DISTRIBUTION
     if o["mass_range"]:
         dist = BodyMassDistribution(low=o["mass_range"][0], high=o["mass_range"][1])
-    population = default_population(o["points"], distribution=dist, seat_fraction=o["seat_fraction"])
+    population = default_population(
+        o["points"], distribution=dist, seat_fraction=o["seat_fraction"]
+    )
     scenarios = (
         ScenarioMix(
             tuple(

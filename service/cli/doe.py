@@ -30,7 +30,7 @@ def _body(request: str | None) -> dict[str, Any]:
     if not isinstance(body, dict):
         raise CliError(
             f"the request must be a JSON object, got {type(body).__name__}: e.g. "
-            '\'{"factors": [...]}\''
+            "'{\"factors\": [...]}'"
         )
     return body
 
@@ -292,9 +292,7 @@ def taguchi_command(request, array, factor, csv_path, evaluate, kind, json_out) 
         reps = [n for n in csv.names if n not in names]
         if not reps:
             raise CliError(f"{csv_path}: no response column: add one column per replicate")
-        body["responses"] = [
-            [float(csv.columns[n][i]) for n in reps] for i in range(len(csv))
-        ]
+        body["responses"] = [[float(csv.columns[n][i]) for n in reps] for i in range(len(csv))]
     if not body.get("factors"):
         raise CliError(
             "no factors: give --factor NAME=L1,L2 (e.g. --factor theta_deg=90,110) or a "
@@ -308,8 +306,13 @@ def taguchi_command(request, array, factor, csv_path, evaluate, kind, json_out) 
         "response table (S/N per level, dB)",
         ["factor", "S/N by level", "delta dB", "rank", "best level"],
         [
-            (t.factor, ", ".join(f"{v:.3f}" for v in t.sn_db), t.delta_sn_db, t.rank_sn,
-             t.best_level + 1)
+            (
+                t.factor,
+                ", ".join(f"{v:.3f}" for v in t.sn_db),
+                t.delta_sn_db,
+                t.rank_sn,
+                t.best_level + 1,
+            )
             for t in res.tables
         ],  # fmt: skip
         out,

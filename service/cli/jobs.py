@@ -150,8 +150,13 @@ def _watch(url: str, job_id: str, interval: float) -> dict:
                 raise _fail(status, j)
         return j
     from rich.console import Console
-    from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn
-    from rich.progress import TimeRemainingColumn
+    from rich.progress import (
+        BarColumn,
+        MofNCompleteColumn,
+        Progress,
+        TextColumn,
+        TimeRemainingColumn,
+    )
 
     with Progress(
         TextColumn("{task.description}"),
@@ -209,7 +214,9 @@ _JSON = click.option(
     default=None,
     help="write the whole job (status, progress, request, result) as JSON to FILE ('-': stdout)",
 )
-_INTERVAL = click.option("--interval", type=click.FloatRange(min=0.01), default=0.5, help="poll interval, s")
+_INTERVAL = click.option(
+    "--interval", type=click.FloatRange(min=0.01), default=0.5, help="poll interval, s"
+)
 
 
 @click.group("jobs", help="Submit, watch, get, cancel or list the jobs of a running service.")

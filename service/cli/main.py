@@ -130,7 +130,7 @@ def _parse_only_aware(f: Callable[..., Any]) -> Callable[..., Any]:
                 c = c.parent
             for c in reversed(chain):
                 params.update({k: v for k, v in c.params.items() if v is not None})
-            params.update(kwargs)
+            params.update({k: v for k, v in kwargs.items() if v is not None or k not in params})
             return argparse.Namespace(**params, func=f, command=ctx.command_path)
         return f(*args, **kwargs)
 

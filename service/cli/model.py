@@ -37,14 +37,15 @@ _PRESET = click.option(
 @click.command("evaluate", help="Peak table and transmissibility plot of a preset or design.")
 @_PRESET
 @_set_option(
-    "change a design variable of the study's run-1 design (SI number, theta in degrees); "
-    "repeatable"
+    "change a design variable of the study's run-1 design (SI number, theta in degrees); repeatable"
 )
 @click.option("--dof", default="head", type=click.Choice(optim.DOF_NAMES))
 @click.option("--reference", default="road", type=click.Choice(("road", "floor")))
 @click.option("--start", type=float, default=0.5, help="band start, Hz")
 @click.option("--stop", type=float, default=20.0, help="band stop, Hz")
-@click.option("--plot", type=OutPath(), default="transmissibility.png", help="PNG path ('' for none)")
+@click.option(
+    "--plot", type=OutPath(), default="transmissibility.png", help="PNG path ('' for none)"
+)
 def evaluate(preset, assignments, dof, reference, start, stop, plot) -> int:
     params = _params(preset, assignments)
     band = (start, stop)
@@ -114,9 +115,7 @@ def simulate(
         daily_duration=hours * 3600,
     )
     m = sim.metrics
-    click.echo(
-        f"class {road_class} road at {speed:g} m/s, {duration:g} s, {method}, seed {seed}"
-    )
+    click.echo(f"class {road_class} road at {speed:g} m/s, {duration:g} s, {method}, seed {seed}")
     click.echo(
         f"head a_w {m.aw:.4g} m/s^2 ({', '.join(m.comfort)}), VDV {m.vdv:.4g} m/s^1.75, "
         f"MTVV {m.mtvv:.4g} m/s^2, crest factor {m.crest_factor:.3g}"

@@ -89,7 +89,8 @@ def optimise(
     from optim.problem.constraints import ConstraintSettings
     from optim.problem.design_problem import DesignProblem
     from optim.problem.objectives import Objective
-    from optim.solvers.dispatch import optimise as run, result_dict
+    from optim.solvers.dispatch import optimise as run
+    from optim.solvers.dispatch import result_dict
 
     p = optim.get_preset(preset)
     if supported_mass is not None:
@@ -146,6 +147,9 @@ def optimise(
     echo(f"active constraints: {', '.join(active) or 'none'}")
     if res.violated:
         echo(f"violated constraints: {', '.join(res.violated)}")
-    echo(f"evaluations {res.evaluations}, iterations {res.iterations}, wall time {res.wall_time:.2f} s")
+    echo(
+        f"evaluations {res.evaluations}, iterations {res.iterations}, "
+        f"wall time {res.wall_time:.2f} s"
+    )
     write_json(json_out, result_dict(res))
     return EXIT_OK if res.success else EXIT_FAILED

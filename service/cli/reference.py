@@ -57,8 +57,8 @@ def _option_row(p: click.Parameter, ctx: click.Context) -> str:
         names += f" {_cell(p.make_metavar(ctx))}"
     what = p.help if isinstance(p, click.Option) and p.help else ""
     if isinstance(p.type, click.Choice):
-        what = (what + "; " if what else "") + "one of " + ", ".join(
-            f"`{c}`" for c in p.type.choices
+        what = (
+            (what + "; " if what else "") + "one of " + ", ".join(f"`{c}`" for c in p.type.choices)
         )
     default = _default(p, ctx)
     return f"| {names} | {_cell(what)} | {f'`{default}`' if default else ''} |"

@@ -81,9 +81,7 @@ def pareto_steps(points: int) -> list[tuple[str, float]]:
     ]
 
 
-@click.command(
-    "pareto", help="Comfort-travel Pareto front: epsilon-constraint NLP and NSGA-II."
-)
+@click.command("pareto", help="Comfort-travel Pareto front: epsilon-constraint NLP and NSGA-II.")
 @robust_options
 @click.option("--front-points", type=int, default=8, help="epsilon values")
 @click.option(

@@ -105,7 +105,9 @@ def print_table(
 
     table = Table(title=title)
     for c in columns:
-        table.add_column(c, justify="right" if c not in ("source", "factor", "term", "axis") else "left")
+        table.add_column(
+            c, justify="right" if c not in ("source", "factor", "term", "axis") else "left"
+        )
     for r in rows:
         table.add_row(*(_fmt(v) for v in r))
     Console(file=file or sys.stdout, width=max(100, Console().width)).print(table)
