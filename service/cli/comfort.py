@@ -135,6 +135,7 @@ def comfort_command(
         raise CliError("no accelerations: give --csv FILE or a request with `signal` or x, y, z")
     res = comfort(validated(ComfortRequest, body))
     out = report_stream(json_out)
+    rows: list[tuple[str, str, float, float | None, float | None, float]]
     rows = [(axis, m.weighting, m.aw, m.vdv, m.mtvv, m.a8) for axis, m in (res.axes or {}).items()]
     if not rows:
         rows = [("signal", res.weighting, res.aw, res.vdv, res.mtvv, res.a8)]

@@ -15,7 +15,7 @@ import sys
 import time
 from collections.abc import Callable, Iterator, Sequence
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import click
 
@@ -26,6 +26,9 @@ from optim.robust.nlp import ROBUST_SCREENING
 from optim.robust.population import DEFAULT_DISTRIBUTION, BodyMassDistribution, default_population
 from optim.robust.problem import MEASURES, RobustProblem, TravelSettings, robust_problem
 from optim.robust.scenarios import DEFAULT_MIX, Scenario, ScenarioMix
+
+if TYPE_CHECKING:
+    from pydantic import BaseModel
 
 __all__ = [
     "EXIT_OK",
@@ -63,7 +66,8 @@ class CliError(click.ClickException):
 
     def __init__(self, message: str, exit_code: int = EXIT_USAGE) -> None:
         super().__init__(message)
-        self.exit_code = exit_code
+        # click declares exit_code a class variable; each error here carries its own
+        setattr(self, "exit_code", exit_code)  # noqa: B010
 
     def show(self, file: Any = None) -> None:
         click.echo(f"seatopt: error: {self.format_message()}", err=True)
@@ -158,7 +162,7 @@ def read_json_argument(text: str, what: str = "request") -> Any:
         ) from None
 
 
-def validated(model: type, body: Any) -> Any:
+def validated(model: type[BaseModel], body: Any) -> Any:
     """``body`` validated by the API's request model; its errors name the field, as the
     API's 422 does."""
     from pydantic import ValidationError

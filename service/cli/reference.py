@@ -67,7 +67,9 @@ def _option_row(p: click.Parameter, ctx: click.Context) -> str:
 def reference(root: click.Group | None = None) -> str:
     """The Markdown reference of every command: usage, description, arguments, options."""
     if root is None:
-        from service.cli.main import cli as root
+        from service.cli.main import cli
+
+        root = cli
     out: list[str] = []
     for path, cmd, ctx in commands(root):
         depth = path.count(" ")
