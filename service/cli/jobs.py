@@ -24,7 +24,7 @@ from service.cli.common import (
 from service.operations.registry import JOB_KINDS
 from service.schemas.jobs import JobStatus
 
-__all__ = ["jobs", "DEFAULT_URL", "summary_rows"]
+__all__ = ["jobs", "DEFAULT_URL", "SUMMARY_ROWS", "summary_rows"]
 
 DEFAULT_URL = "http://127.0.0.1:8000"
 _URL_KEY = "seatopt.url"
@@ -101,6 +101,10 @@ def _job_line(j: dict) -> str:
     )
 
 
+#: Rows of ``jobs --watch``'s summary table at most (the whole job: ``--json FILE``).
+SUMMARY_ROWS = 40
+
+
 def summary_rows(result: Any, prefix: str = "", depth: int = 0) -> list[tuple[str, str]]:
     """(field, value) rows of a result: scalars as they are, objects one level deep,
     lists by their length."""
@@ -109,7 +113,7 @@ def summary_rows(result: Any, prefix: str = "", depth: int = 0) -> list[tuple[st
         return [(prefix or "result", _cell(result))]
     for k, v in result.items():
         name = f"{prefix}{k}"
-        if isinstance(v, dict) and depth < 1:
+        if isinstance(v, dict) and depth < 1 and len(v) <= 12:
             rows.extend(summary_rows(v, name + ".", depth + 1))
         else:
             rows.append((name, _cell(v)))
@@ -130,11 +134,15 @@ def _summary(j: dict) -> None:
     from rich.console import Console
     from rich.table import Table
 
-    table = Table(title=f"{j['kind']} job {j['id']}: {j['status']}")
+    click.echo(f"{j['kind']} job {j['id']}: {j['status']}")
+    table = Table()
     table.add_column("field")
     table.add_column("value", overflow="fold")
-    for name, value in summary_rows(j["result"]):
+    rows = summary_rows(j["result"])
+    for name, value in rows[:SUMMARY_ROWS]:
         table.add_row(name, value)
+    if len(rows) > SUMMARY_ROWS:
+        table.add_row(f"... {len(rows) - SUMMARY_ROWS} more", "the whole job: --json FILE")
     Console(file=sys.stdout, width=max(100, Console().width)).print(table)
 
 

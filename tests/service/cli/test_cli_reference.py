@@ -65,8 +65,6 @@ def test_every_command_line_of_the_page_parses_and_every_command_has_an_example(
     }
     covered = set()
     for argv in _examples():
-        if argv == ["--version"]:
-            continue
         ns = parser.parse_args(argv)
         assert callable(ns.func)
         covered.add(ns.command.removeprefix("seatopt "))

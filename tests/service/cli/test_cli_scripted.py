@@ -143,10 +143,28 @@ def _submit(server: str, work: Path, kind: str, request: dict) -> str:
     return p.stderr.split()[1] if p.stderr.startswith("submitted") else p.stdout.split()[1]
 
 
+def _local(argv: list[str], work: Path) -> str:
+    """Run one documented example that needs no server; its command."""
+    p = run([*argv, *BUDGETS.get(argv[0], "").split()], work)
+    assert p.returncode == 0, (argv, p.stdout[-2000:], p.stderr[-2000:])
+    if "--json" in argv and argv[argv.index("--json") + 1] == "-":
+        assert isinstance(json.loads(p.stdout), dict)  # the JSON alone on stdout
+    return argv[0]
+
+
 def test_every_documented_example_runs(server, work):
+    from concurrent.futures import ThreadPoolExecutor
+
     done_id = None
-    ran = set()
-    for argv in documented():
+    examples = documented()
+    # the ones without a server two at a time (the CI machine has two cores), in files of
+    # their own; the study's two share nothing but the installed package
+    local = [a for a in examples if a[0] not in ("jobs", "serve", "openapi")]
+    with ThreadPoolExecutor(2) as pool:
+        ran = set(pool.map(lambda a: _local(a, work), local))
+    for argv in examples:
+        if argv in local:
+            continue
         cmd = argv[0]
         if argv[:2] == ["openapi", "--record-examples"]:
             continue  # it re-records the package's response examples: run by hand only
@@ -176,14 +194,12 @@ def test_every_documented_example_runs(server, work):
         if args[:2] == ["jobs", "submit"]:
             first = (p.stderr + p.stdout).split()
             done_id = first[first.index("submitted") + 1]
-            assert "succeeded" in p.stdout
-            assert "┃ field" in p.stdout or "field" in p.stdout  # the summary table
+            if "--watch" in args:  # the job line, then the summary table
+                assert f"job {done_id}: succeeded" in p.stdout and "field" in p.stdout
         if "--json" in args and args[args.index("--json") + 1] == "-":
             assert isinstance(json.loads(p.stdout), dict)  # the JSON alone on stdout
         if args[:2] == ["jobs", "cancel"]:
             assert "cancel" in p.stdout
-        if cmd == "--version":
-            assert p.stdout.startswith("seatopt, version")
     assert (work / "k45.png").stat().st_size > 0 and (work / "doe.json").exists()
     assert json.loads((work / "job.json").read_text())["kind"] == "robust"
     assert {"evaluate", "optimise", "doe", "anova", "taguchi", "comfort", "simulate"} <= ran
@@ -203,7 +219,7 @@ def test_every_job_kind_is_submitted_and_watched(server, work, kind):
     job = json.loads((work / f"{kind}.json").read_text())
     assert job["kind"] == kind and job["status"] == "succeeded" and job["result"]
     assert f"{kind} job {job['id']}: succeeded" in p.stdout  # the summary table's title
-    assert len(p.stdout.splitlines()) < 80  # a summary, not the whole JSON
+    assert len(p.stdout.splitlines()) < 60  # a summary, not the whole JSON
 
 
 @pytest.mark.parametrize(
@@ -234,6 +250,13 @@ def test_mistakes_are_one_line_naming_the_fix(server, work, args, code, fix):
     assert fix in lines[0]
     if "nowhere" in " ".join(args):
         assert time.perf_counter() - t0 < 15  # refused before any computation
+
+
+def test_version(work):
+    from optim import __version__
+
+    p = run(["--version"], work)
+    assert p.returncode == 0 and p.stdout == f"seatopt, version {__version__}\n"
 
 
 def test_no_server_is_explained(work):
