@@ -137,7 +137,7 @@ def _summary(j: dict) -> None:
     click.echo(f"{j['kind']} job {j['id']}: {j['status']}")
     table = Table()
     table.add_column("field")
-    table.add_column("value", overflow="fold")
+    table.add_column("value", overflow="ellipsis", no_wrap=True, max_width=72)
     rows = summary_rows(j["result"])
     for name, value in rows[:SUMMARY_ROWS]:
         table.add_row(name, value)

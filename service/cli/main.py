@@ -10,16 +10,40 @@ from __future__ import annotations
 
 import argparse
 import functools
+import os
+import signal
 import sys
+import threading
 import traceback
 from collections.abc import Callable, Sequence
 from typing import Any
 
-import click
 
-import optim
-from service.cli import comfort, doe, jobs, model, optimise, robust, serve, study, sweep
-from service.cli.common import (
+def _aborted_while_loading(signum: int, frame: object) -> None:
+    sys.stderr.write("Aborted\n")
+    os._exit(130)
+
+
+# Ctrl-C while the libraries load (numba, scipy: about 2 s) ends like one during a command.
+_LOADING = threading.current_thread() is threading.main_thread()
+if _LOADING:
+    _previous_sigint = signal.signal(signal.SIGINT, _aborted_while_loading)
+
+import click  # noqa: E402
+
+import optim  # noqa: E402
+from service.cli import (  # noqa: E402
+    comfort,
+    doe,
+    jobs,
+    model,
+    optimise,
+    robust,
+    serve,
+    study,
+    sweep,
+)
+from service.cli.common import (  # noqa: E402
     EXIT_INTERNAL,
     EXIT_INTERRUPTED,
     EXIT_USAGE,
@@ -146,6 +170,10 @@ def _leaves(cmd: click.Command) -> list[click.Command]:
 for _leaf in _leaves(cli):
     if _leaf.callback is not None:
         _leaf.callback = _parse_only_aware(_leaf.callback)
+
+
+if _LOADING:
+    signal.signal(signal.SIGINT, _previous_sigint)
 
 
 def build_parser() -> CommandLine:

@@ -18,20 +18,26 @@ from service.cli.common import (
 
 __all__ = ["robust", "pareto", "robust_steps", "pareto_steps"]
 
-#: Model evaluations one NLP start costs, against one GA individual (the order measured
-#: on the default robust problem: a start's line searches and finite differences).
+#: Costs in model evaluations of one occupant on one road: an NLP start (its line searches
+#: and finite differences), a GA individual (the population is evaluated at once) and a
+#: run of the crossed array, calibrated on the step times measured once on the default
+#: problem (10 occupants x 3 roads, 2-core machine): nominal NLP 4.8 s, robust NLP 47.8 s,
+#: GA 2.1 s, crossed array 0.06 s.
 NLP_START_COST = 150.0
+GA_INDIVIDUAL_COST = 0.035
+TAGUCHI_COST = 1.5
 
 
 def robust_steps(o: dict, occupants: int, scenarios: int) -> list[tuple[str, float]]:
     """The four steps of ``compare_robust`` with their cost in model evaluations."""
     nlp = o["screening"] + (o.get("starts", 2) + o["basins"]) * NLP_START_COST
     cells = occupants * scenarios
+    ga = o["generations"] * o["pop_size"] * cells * GA_INDIVIDUAL_COST
     return [
         ("nominal NLP (one occupant)", nlp * scenarios),
         (f"robust NLP ({occupants} occupants x {scenarios} roads)", nlp * cells),
-        ("GA baseline", 0.0 if o.get("no_ga") else o["generations"] * o["pop_size"] * cells),
-        ("Taguchi crossed array", 0.0 if o.get("no_taguchi") else 36.0 * cells),
+        ("GA baseline", 0.0 if o.get("no_ga") else ga),
+        ("Taguchi crossed array", 0.0 if o.get("no_taguchi") else TAGUCHI_COST * cells),
     ]
 
 

@@ -10,19 +10,20 @@ from service.cli.common import EXIT_FAILED, EXIT_OK, Steps
 
 __all__ = ["study", "STUDY_STEP_COSTS"]
 
-#: The steps ``run_study`` reports, with their wall time in seconds on the default study as
-#: measured on a 2-core machine (their ratios weight the progress bar and its ETA).
+#: The steps ``run_study`` reports, with their wall time in seconds as measured once on the
+#: 2-core development machine (shared, load about 5); only their ratios matter: they weight
+#: the progress bar, so its ETA holds through the band-peak NLP, which costs most.
 STUDY_STEP_COSTS = (
-    ("baseline of each preset", 0.6),
-    ("directional checks", 0.3),
-    ("response surface (CCD)", 0.4),
-    ("Taguchi L8", 0.2),
-    ("NLP 4 Hz, bounds only", 1.5),
-    ("GA 4 Hz, bounds only", 1.0),
-    ("NLP 4 Hz, constrained", 1.5),
-    ("GA 4 Hz, constrained", 1.0),
-    ("NLP band peak, constrained", 1.5),
-    ("NLP A(8) class C, constrained", 2.5),
+    ("baseline of each preset", 2.0),
+    ("directional checks", 0.05),
+    ("response surface (CCD)", 0.03),
+    ("Taguchi L8", 0.04),
+    ("NLP 4 Hz, bounds only", 2.3),
+    ("GA 4 Hz, bounds only", 3.1),
+    ("NLP 4 Hz, constrained", 1.3),
+    ("GA 4 Hz, constrained", 2.5),
+    ("NLP band peak, constrained", 28.8),
+    ("NLP A(8) class C, constrained", 5.8),
 )
 
 

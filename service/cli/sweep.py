@@ -16,6 +16,7 @@ from service.cli.common import (
     counted,
     robust_options,
     robust_problem_from_options,
+    write_json,
 )
 
 __all__ = ["sweep_command"]
@@ -74,9 +75,6 @@ def sweep_command(**o) -> int:
         "chunks": res.chunks,
         "feasible": res.feasible,
     }
-    click.echo(json.dumps(summary))
-    if o["json_out"]:
-        from service.cli.common import write_json
-
-        write_json(o["json_out"], summary)
+    click.echo(json.dumps(summary), err=o["json_out"] == "-")
+    write_json(o["json_out"], summary)
     return EXIT_OK

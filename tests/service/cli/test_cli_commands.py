@@ -218,3 +218,5 @@ def test_robust_and_study_steps_are_named_and_weighted():
     # the robust NLP costs the nominal one times the occupants
     assert steps[1][1] == pytest.approx(10 * steps[0][1])
     assert robust_steps({**o, "no_ga": True}, 10, 3)[2][1] == 0.0
+    # the measured ratios of the default problem: robust NLP 47.8 s against GA 2.1 s
+    assert steps[1][1] / steps[2][1] == pytest.approx(47.8 / 2.1, rel=0.25)

@@ -273,7 +273,7 @@ def test_ctrl_c_during_the_study_is_aborted_with_130(work):
         stderr=subprocess.PIPE,
         text=True,
     )
-    time.sleep(6)  # inside the study's solvers (numba, casadi)
+    time.sleep(4)  # loading (about 2 s) or in the study's first steps (it takes over 10 s)
     proc.send_signal(signal.SIGINT)
     out, err = proc.communicate(timeout=60)
     assert proc.returncode == EXIT_INTERRUPTED
