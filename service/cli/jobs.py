@@ -121,6 +121,9 @@ def summary_rows(result: Any, prefix: str = "", depth: int = 0) -> list[tuple[st
 
 
 def _cell(v: Any) -> str:
+    if isinstance(v, str) and "\n" in v:
+        lines = v.splitlines()
+        return f"{lines[0]} ... ({len(lines)} lines)"
     if isinstance(v, float):
         return f"{v:.6g}"
     if isinstance(v, list):

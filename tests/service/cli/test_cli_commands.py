@@ -220,3 +220,17 @@ def test_robust_and_study_steps_are_named_and_weighted():
     assert robust_steps({**o, "no_ga": True}, 10, 3)[2][1] == 0.0
     # the measured ratios of the default problem: robust NLP 47.8 s against GA 2.1 s
     assert steps[1][1] / steps[2][1] == pytest.approx(47.8 / 2.1, rel=0.25)
+
+
+def test_the_watch_summary_is_one_row_per_field():
+    from service.cli.jobs import summary_rows
+
+    rows = summary_rows(
+        {"objective": 0.123456789, "design": {"k": 45000.0}, "runs": [1, 2, 3], "text": "a\nb"}
+    )
+    assert rows == [
+        ("objective", "0.123457"),
+        ("design.k", "45000"),
+        ("runs", "[3 items]"),
+        ("text", "a ... (2 lines)"),
+    ]
