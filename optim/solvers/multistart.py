@@ -37,8 +37,11 @@ and its constraint rows.
 from __future__ import annotations
 
 import math
+import signal
+import threading
 import time
-from collections.abc import Callable, Mapping, Sequence
+from collections.abc import Callable, Iterator, Mapping, Sequence
+from contextlib import contextmanager
 from dataclasses import dataclass
 from types import SimpleNamespace
 from typing import Any, ClassVar
@@ -57,6 +60,8 @@ from optim.problem.objectives import Objective
 from optim.problem.result import SolveResult
 
 __all__ = [
+    "INTERRUPTED",
+    "interrupts_stop_the_solve",
     "IPOPT_STATUS",
     "DEFAULT_SEPARATION",
     "REFINE_SLOTS",
@@ -283,6 +288,35 @@ def distinct_starts(
     return chosen, info
 
 
+#: Set while a solve in the main thread is being interrupted (Ctrl-C, SIGINT); the
+#: stop callback of every solve reads it.
+INTERRUPTED = threading.Event()
+
+
+@contextmanager
+def interrupts_stop_the_solve() -> Iterator[None]:
+    """Within it (in the main thread), SIGINT stops the IPOPT solve at its next
+    iteration and :func:`call_ipopt` then raises KeyboardInterrupt.
+
+    CasADi catches a KeyboardInterrupt raised inside IPOPT's callbacks and lets the
+    solve go on, so Ctrl-C would otherwise be lost and a study would finish on a
+    silently shortened solve.
+    """
+    INTERRUPTED.clear()
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    try:
+        previous = signal.signal(signal.SIGINT, lambda signum, frame: INTERRUPTED.set())
+    except ValueError:  # not allowed here (an embedded interpreter)
+        yield
+        return
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGINT, previous)
+
+
 def call_ipopt(
     solver: Any, kw: dict[str, Any], stopped: list[str]
 ) -> tuple[Any, int, int, str, str]:
@@ -296,10 +330,13 @@ def call_ipopt(
     SolverError
         On a CasADi/IPOPT breakdown.
     """
-    try:
-        sol = solver(**kw)
-    except RuntimeError as exc:  # a CasADi/IPOPT breakdown
-        raise SolverError(f"IPOPT failed: {exc}") from exc
+    with interrupts_stop_the_solve():
+        try:
+            sol = solver(**kw)
+        except RuntimeError as exc:  # a CasADi/IPOPT breakdown
+            raise SolverError(f"IPOPT failed: {exc}") from exc
+    if INTERRUPTED.is_set():
+        raise KeyboardInterrupt
     st = solver.stats()
     evals = sum(
         int(st.get(k, 0))
@@ -676,7 +713,9 @@ class MultistartNLP:
 
         def stop() -> bool:
             calls[0] += 1
-            if max_iterations is not None and calls[0] > max_iterations:
+            if INTERRUPTED.is_set():
+                stopped.append("cancelled")
+            elif max_iterations is not None and calls[0] > max_iterations:
                 stopped.append("max_iterations")
             elif should_stop is not None and should_stop():
                 stopped.append("cancelled")

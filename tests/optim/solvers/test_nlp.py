@@ -5,6 +5,7 @@ import dataclasses
 import numpy as np
 import pytest
 
+import optim
 from optim import get_preset
 from optim.problem.constraints import ConstraintSettings
 from optim.problem.design_problem import DesignProblem
@@ -186,3 +187,28 @@ def test_every_result_path_has_the_same_stats_keys():
         "infeasible",
     ]
     assert all(set(r.stats) == set(ga[0].stats) for r in ga[1:])
+
+
+def test_ctrl_c_during_a_solve_interrupts_it(calibrated):
+    """CasADi swallows a KeyboardInterrupt raised in IPOPT's callbacks and the solve
+    goes on; SIGINT must stop it and reach the caller, and the handler be restored."""
+    import os
+    import signal
+    import threading
+    import time
+
+    from optim.problem.design_problem import DesignProblem
+    from optim.problem.objectives import Objective
+
+    problem = DesignProblem(preset=calibrated, objective=Objective(kind="band_peak"))
+    before = signal.getsignal(signal.SIGINT)
+    timer = threading.Timer(1.0, lambda: os.kill(os.getpid(), signal.SIGINT))
+    t0 = time.perf_counter()
+    timer.start()
+    try:
+        with pytest.raises(KeyboardInterrupt):
+            optim.optimise(problem, "nlp", starts=12)  # far longer than a second
+    finally:
+        timer.cancel()
+    assert time.perf_counter() - t0 < 10.0
+    assert signal.getsignal(signal.SIGINT) is before
