@@ -14,9 +14,16 @@ import optim
 from service.api import examples, problems
 from service.api.deps import manager
 from service.api.limits import BodyLimit, HeavyGate, HeavyGateMiddleware
+from service.api.middleware import (
+    MediaTypeGuard,
+    RequestId,
+    add_cors,
+    document_unsupported_media_type,
+)
 from service.api.routes import comfort, doe, figures, jobs, meta, model, optimise, robust
 from service.config import Settings
 from service.jobs.local_executor import ProcessExecutor
+from service.schemas.spec import finish
 
 __all__ = ["ROUTERS", "create_app"]
 
@@ -84,12 +91,19 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     def openapi() -> dict[str, Any]:
         if app.openapi_schema is None:
             # base_openapi() stores its schema in app.openapi_schema; inject edits it in place
-            app.openapi_schema = examples.inject(base_openapi())
+            spec = finish(base_openapi(), settings)
+            spec = document_unsupported_media_type(spec, problems.DESCRIPTIONS[415])
+            app.openapi_schema = examples.inject(spec)
         return app.openapi_schema
 
     # FastAPI's documented way to extend the schema is to replace the method
     app.openapi = openapi  # type: ignore[method-assign]
+    # Outermost last: the request id on every answer, CORS, the body limit, the gate,
+    # the media type (415), gzip.
     app.add_middleware(GZipMiddleware, minimum_size=4096, compresslevel=5)
+    app.add_middleware(MediaTypeGuard)
     app.add_middleware(HeavyGateMiddleware, gate=app.state.gate)
     app.add_middleware(BodyLimit, max_bytes=settings.max_body_bytes)
+    add_cors(app, settings)
+    app.add_middleware(RequestId)
     return app

@@ -8,9 +8,11 @@ variable, instead of silently disabling the limit.
 from __future__ import annotations
 
 import os
+import re
+from typing import Annotated
 
-from pydantic import Field, ValidationError
-from pydantic_settings import BaseSettings, SettingsConfigDict
+from pydantic import Field, ValidationError, field_validator
+from pydantic_settings import BaseSettings, NoDecode, SettingsConfigDict
 
 __all__ = ["Settings", "SettingsError", "load_settings"]
 
@@ -119,6 +121,30 @@ class Settings(BaseSettings):
     max_errors: int = Field(
         20, ge=1, le=10_000, description="Most entries in a problem's `errors` list."
     )
+    cors_origins: Annotated[tuple[str, ...], NoDecode] = Field(
+        (),
+        description="Origins allowed to call the API from a browser (CORS), "
+        "comma-separated, e.g. `https://app.example.com,http://localhost:3000`, or `*`; "
+        "unset: none (no CORS headers).",
+    )
+
+    @field_validator("cors_origins", mode="before")
+    @classmethod
+    def _origins(cls, v: object) -> object:
+        if isinstance(v, str):
+            v = tuple(o.strip() for o in v.split(",") if o.strip())
+        if isinstance(v, (list, tuple)):
+            for o in v:
+                if o != "*" and not (isinstance(o, str) and _ORIGIN.fullmatch(o)):
+                    raise ValueError(
+                        f"expected origins such as https://host[:port] or *, got {o!r}"
+                    )
+            return tuple(v)
+        return v
+
+
+#: An origin: scheme, host and optional port, no path.
+_ORIGIN = re.compile(r"https?://[A-Za-z0-9.\-\[\]:]+")
 
 
 class SettingsError(ValueError):

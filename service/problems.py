@@ -46,6 +46,7 @@ PROBLEM_TYPES: dict[str, str] = {
     "method-not-allowed": "Method not allowed",
     "conflict": "Conflict with the resource's state",
     "body-too-large": "Request body too large",
+    "unsupported-media-type": "Unsupported request media type",
     "too-many-requests": "Too many requests",
     "solver": "Solver breakdown",
     "internal": "Internal error",

@@ -145,6 +145,7 @@ _KINDS = {
     405: "method-not-allowed",
     409: "conflict",
     413: "body-too-large",
+    415: "unsupported-media-type",
     429: "too-many-requests",
     500: "internal",
 }
@@ -154,6 +155,8 @@ _DETAILS = {
     405: "GET is not allowed on /v1/evaluate",
     409: "job 6c1f0e0c2b9a4d5e8f7a6b5c4d3e2f10 already finished (succeeded)",
     413: "request body larger than 16777216 bytes (SEATOPT_MAX_BODY_BYTES)",
+    415: "request media type text/plain is not accepted by POST /v1/evaluate; send "
+    "application/json",
     429: "4 heavy requests are already computing (SEATOPT_MAX_HEAVY_REQUESTS); "
     "retry later or submit a job (POST /v1/jobs)",
     500: "unexpected RuntimeError",

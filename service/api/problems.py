@@ -27,7 +27,7 @@ from service.problems import (
     validation_problem,
 )
 
-__all__ = ["problem_response", "install", "documented"]
+__all__ = ["problem_response", "install", "documented", "DESCRIPTIONS"]
 
 #: Tags of POST /v1/jobs's tagged union, which are not request fields.
 _JOB_LABELS = frozenset(JOB_KINDS)
@@ -111,13 +111,15 @@ def install(app: FastAPI) -> None:
         app.add_exception_handler(exc, _other)
 
 
-_DESCRIPTIONS = {
+DESCRIPTIONS = {
     400: "Body not parseable: malformed JSON, invalid UTF-8 or too deeply nested "
     "(problem type `bad-request`).",
     404: "No such resource (problem type `not-found`).",
     405: "Method not allowed (problem type `method-not-allowed`).",
     409: "The resource's state does not allow this (problem type `conflict`).",
     413: "Request body larger than SEATOPT_MAX_BODY_BYTES (problem type `body-too-large`).",
+    415: "Request body in a media type the operation does not accept (problem type "
+    "`unsupported-media-type`; `Accept` lists those accepted).",
     422: "Invalid input: a schema violation (`validation`), a physics or domain rule "
     "(`domain`) or inputs whose result would not be finite (`not-finite`); "
     "`errors[].field` is the path into the request.",
@@ -135,7 +137,7 @@ def documented(*statuses: int) -> dict[int | str, dict[str, Any]]:
     for s in statuses:
         entry: dict[str, Any] = {
             "model": Problem,
-            "description": _DESCRIPTIONS[s],
+            "description": DESCRIPTIONS[s],
             "content": {MEDIA_TYPE: {}},
         }
         if s == 429:

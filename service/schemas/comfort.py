@@ -11,6 +11,7 @@ from optim.comfort.metrics import OffsetMode
 from service.schemas.common import (
     STRICT,
     Accel,
+    Axis,
     DesignIn,
     Int,
     Num,
@@ -20,9 +21,13 @@ from service.schemas.common import (
     RoadClass,
     Seed,
     WeightingName,
+    limit,
+    limit_ceiling,
 )
 
 __all__ = [
+    "SimulationInput",
+    "RoadMethod",
     "RoadIn",
     "ComfortOut",
     "GuidanceZoneOut",
@@ -31,6 +36,17 @@ __all__ = [
     "SimulateRequest",
     "SimulateResponse",
 ]
+
+
+#: What a simulation drives the model with: a random road or a half-sine bump.
+SimulationInput = Literal["road", "bump"]
+
+#: How a random road profile is synthesised (``method`` of
+#: :func:`optim.comfort.road.road_profile`).
+RoadMethod = Literal["harmonics", "filtered-noise"]
+
+#: The schema's ceiling of a signal's length; the spec states SEATOPT_MAX_SIGNAL_SAMPLES.
+_SAMPLES = limit_ceiling("max_signal_samples")
 
 
 class RoadIn(RequestModel):
@@ -115,7 +131,7 @@ class ComfortResponse(ComfortOut):
     k a_w), and `axes` holds every axis.
     """
 
-    axes: dict[Literal["x", "y", "z"], ComfortOut] | None = Field(
+    axes: dict[Axis, ComfortOut] | None = Field(
         None, description="Metrics of each uploaded axis, with its weighting (x/y/z input)."
     )
     k_factors: dict[str, float] | None = Field(
@@ -126,7 +142,7 @@ class ComfortResponse(ComfortOut):
     vibration_total_value: float | None = Field(
         None, description="a_v = (sum k_i^2 a_wi^2)^(1/2), m/s^2 (ISO 2631-1 6.5)."
     )
-    dominant_axis: Literal["x", "y", "z"] | None = Field(
+    dominant_axis: Axis | None = Field(
         None, description="Axis with the largest k a_w (x/y/z input)."
     )
     health_guidance: list[GuidanceZoneOut] | None = Field(
@@ -152,17 +168,30 @@ class ComfortRequest(RequestModel):
     signal: list[Accel] | None = Field(
         None,
         min_length=2,
-        max_length=2_000_000,
+        max_length=_SAMPLES,
+        json_schema_extra=limit("max_signal_samples"),
         description="Acceleration samples, m/s^2, weighted with `weighting`.",
     )
     x: list[Accel] | None = Field(
-        None, min_length=2, max_length=2_000_000, description="Fore-and-aft acceleration, m/s^2."
+        None,
+        min_length=2,
+        max_length=_SAMPLES,
+        json_schema_extra=limit("max_signal_samples"),
+        description="Fore-and-aft acceleration, m/s^2.",
     )
     y: list[Accel] | None = Field(
-        None, min_length=2, max_length=2_000_000, description="Lateral acceleration, m/s^2."
+        None,
+        min_length=2,
+        max_length=_SAMPLES,
+        json_schema_extra=limit("max_signal_samples"),
+        description="Lateral acceleration, m/s^2.",
     )
     z: list[Accel] | None = Field(
-        None, min_length=2, max_length=2_000_000, description="Vertical acceleration, m/s^2."
+        None,
+        min_length=2,
+        max_length=_SAMPLES,
+        json_schema_extra=limit("max_signal_samples"),
+        description="Vertical acceleration, m/s^2.",
     )
     purpose: Purpose = Field(
         "health",
@@ -181,7 +210,8 @@ class ComfortRequest(RequestModel):
     daily_duration_h: Num = Field(8.0, gt=0, le=24, description="Daily exposure, h.")
     base_signal: list[Accel] | None = Field(
         None,
-        max_length=2_000_000,
+        max_length=_SAMPLES,
+        json_schema_extra=limit("max_signal_samples"),
         description="Seat-base acceleration for SEAT, m/s^2 (with `signal`).",
     )
 
@@ -192,15 +222,13 @@ class SimulateRequest(RequestModel):
     model_config = STRICT
     preset: PresetName = Field("study-calibrated", description="Preset.")
     design: DesignIn | None = Field(None, description="Design (default the preset's).")
-    input: Literal["road", "bump"] = Field("road", description="Random road or half-sine bump.")
+    input: SimulationInput = Field("road", description="Random road or half-sine bump.")
     road: RoadIn = Field(default_factory=RoadIn, description="Road class and speed.")
     bump_height: Num = Field(0.05, gt=0, le=0.5, description="Bump height, m.")
     bump_length: Num = Field(0.5, ge=0.01, le=20, description="Bump length, m.")
     duration: Num = Field(30.0, gt=0, le=600, description="Simulated time, s.")
     sample_rate: Num = Field(400.0, ge=200, le=5000, description="Sample rate, Hz.")
-    method: Literal["harmonics", "filtered-noise"] = Field(
-        "harmonics", description="Road generator."
-    )
+    method: RoadMethod = Field("harmonics", description="Road generator.")
     seed: Seed = Field(0, description="Road seed.")
     weighting: WeightingName = Field("Wk", description="Weighting of the metrics.")
     daily_duration_h: Num = Field(8.0, gt=0, le=24, description="Daily exposure, h.")

@@ -15,6 +15,7 @@ from optim.physics.model import Coupling, DofName
 from optim.physics.presets import PresetName
 from optim.physics.response import Reference
 from optim.problem.result import SolveStatus
+from service.config import Settings
 
 __all__ = [
     "Coupling",
@@ -42,7 +43,10 @@ __all__ = [
     "DesignVariable",
     "RoadClass",
     "WeightingName",
-    "STRICT",
+    "Axis",
+    "LIMIT_KEY",
+    "limit",
+    "limit_ceiling",
 ]
 
 STRICT = ConfigDict(extra="forbid", allow_inf_nan=False)
@@ -110,6 +114,34 @@ OutputName = Literal["transmissibility", "peaks", "modes", "matrices"]
 
 
 ReferenceName = Reference
+
+
+#: An acceleration axis (ISO 2631-1: x fore-and-aft, y lateral, z vertical).
+Axis = Literal["x", "y", "z"]
+
+
+#: The JSON Schema key marking a field bounded by a server setting (replaced by the
+#: setting's value when the spec is finished, :mod:`service.schemas.spec`).
+LIMIT_KEY = "x-seatopt-limit-setting"
+
+
+def limit_ceiling(setting: str) -> Any:
+    """The largest value the setting ``setting`` of :class:`~service.config.Settings`
+    accepts: the model's own bound, so that the server's limit (at most this) is the
+    one that refuses, with a 422 naming the setting."""
+    for m in Settings.model_fields[setting].metadata:
+        if getattr(m, "le", None) is not None:
+            return m.le
+    raise ValueError(f"setting {setting} has no upper bound")
+
+
+def limit(setting: str) -> dict[str, Any]:
+    """``json_schema_extra`` of a field bounded by the setting ``setting``: the spec
+    states that setting's value (e.g. ``maxItems`` of a signal is
+    SEATOPT_MAX_SIGNAL_SAMPLES)."""
+    if setting not in Settings.model_fields:
+        raise ValueError(f"no setting {setting}")
+    return {LIMIT_KEY: setting}
 
 
 class DesignIn(RequestModel):
@@ -180,7 +212,11 @@ class GridIn(RequestModel):
     start_hz: Num = Field(0.1, gt=0, le=10_000, description="First frequency, Hz.")
     stop_hz: Num = Field(30.0, gt=0, le=10_000, description="Last frequency, Hz (> start_hz).")
     points: Int = Field(
-        500, ge=2, description="Number of points, 2 to the service limit (default 20,000)."
+        500,
+        ge=2,
+        le=limit_ceiling("max_grid_points"),
+        json_schema_extra=limit("max_grid_points"),
+        description="Number of points, 2 to SEATOPT_MAX_GRID_POINTS (the spec's maximum).",
     )
     spacing: Literal["log", "linear"] = Field("log", description="Grid spacing.")
 
@@ -201,7 +237,7 @@ class Problem(ResponseModel):
     type: str = Field(
         description="Problem type URI, https://seatopt.dev/problems/<kind> "
         "with kind one of validation, domain, not-finite, bad-request, "
-        "not-found, method-not-allowed, conflict, body-too-large, "
+        "not-found, method-not-allowed, conflict, body-too-large, unsupported-media-type, "
         "too-many-requests, solver, internal."
     )
     title: str = Field(description="Short summary.")

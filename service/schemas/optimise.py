@@ -25,6 +25,8 @@ from service.schemas.common import (
     Seed,
     SolveStatus,
     WeightingName,
+    limit,
+    limit_ceiling,
 )
 
 __all__ = [
@@ -143,8 +145,10 @@ class OptimiseRequest(RequestModel):
     time_limit_s: Num = Field(
         60.0,
         gt=0,
-        le=86_400,
-        description="Solver wall-time limit, s (at most the service limit, default 120 s).",
+        le=limit_ceiling("max_solver_seconds"),
+        json_schema_extra=limit("max_solver_seconds"),
+        description="Solver wall-time limit, s (at most SEATOPT_MAX_SOLVER_SECONDS, the "
+        "spec's maximum).",
     )
 
 

@@ -33,6 +33,8 @@ from service.schemas.common import (
     ReferenceName,
     RoadClass,
     Seed,
+    limit,
+    limit_ceiling,
 )
 from service.schemas.optimise import ConstraintsIn, OptimiseResponse
 
@@ -219,8 +221,7 @@ class RobustProblemIn(BaseModel):
     time_limit_s: Num = Field(
         60.0,
         gt=0,
-        description="Wall-time budget of the request, s "
-        "(at most the service limit, default 120 s).",
+        description="Wall-time budget of the request, s.",
     )
 
     def to_domain(self) -> RobustProblem:
@@ -273,6 +274,14 @@ class RobustRequest(RobustProblemIn):
     """The nominal and the robust optimum compared on every occupant and scenario."""
 
     starts: Int = Field(2, ge=0, le=16, description="Hypercube starts of each NLP.")
+    time_limit_s: Num = Field(
+        60.0,
+        gt=0,
+        le=limit_ceiling("max_robust_seconds"),
+        json_schema_extra=limit("max_robust_seconds"),
+        description="Wall-time budget of the request, s (at most "
+        "SEATOPT_MAX_ROBUST_SECONDS, the spec's maximum).",
+    )
     ga: bool = Field(False, description="Also run the GA baseline on the robust problem.")
     taguchi: bool = Field(False, description="Also run the crossed-array Taguchi experiment.")
     ga_pop_size: Int = Field(40, ge=4, le=200, description="GA population.")
@@ -282,6 +291,14 @@ class RobustRequest(RobustProblemIn):
 class ParetoRequest(RobustProblemIn):
     """The comfort-travel front by the epsilon-constraint NLP and by NSGA-II."""
 
+    time_limit_s: Num = Field(
+        60.0,
+        gt=0,
+        le=limit_ceiling("max_robust_seconds"),
+        json_schema_extra=limit("max_robust_seconds"),
+        description="Wall-time budget of the request, s (at most "
+        "SEATOPT_MAX_ROBUST_SECONDS, the spec's maximum).",
+    )
     front_points: Int = Field(8, ge=1, le=16, description="Travel limits of the sweep.")
     min_ratio: Num = Field(
         0.02, gt=0, lt=1, description="Smallest limit over the unconstrained optimum's travel."

@@ -18,19 +18,35 @@ __all__ = ["router"]
 router = APIRouter(tags=["figures"])
 
 _MEDIA = {"png": "image/png", "svg": "image/svg+xml"}
+_BYTES = "application/octet-stream"
+#: One 200 for both formats. ``application/octet-stream`` comes first and is the one
+#: media type of the three that generated clients (openapi-python-client) read, as
+#: bytes; the server labels the bytes with their image type unless the request's
+#: ``Accept`` asks for application/octet-stream and not that image type.
 _IMAGE: dict[int | str, dict[str, Any]] = {
     200: {
         "content": {
+            _BYTES: {"schema": {"type": "string", "format": "binary"}},
             "image/png": {"schema": {"type": "string", "format": "binary"}},
-            "image/svg+xml": {"schema": {"type": "string"}},
+            "image/svg+xml": {"schema": {"type": "string", "format": "binary"}},
         },
-        "description": "The figure.",
+        "description": "The figure's bytes, a PNG or an SVG document as `format` says; "
+        "labelled image/png or image/svg+xml, or application/octet-stream when `Accept` "
+        "asks for it rather than the image type.",
     }
 }
 
 
-def _image(data: bytes, fmt: str) -> Response:
-    return Response(content=data, media_type=_MEDIA[fmt])
+def _image(data: bytes, fmt: str, request: Request, stem: str) -> Response:
+    accept = request.headers.get("accept", "")
+    media = _MEDIA[fmt]
+    if _BYTES in accept and media not in accept and "image/*" not in accept:
+        media = _BYTES
+    return Response(
+        content=data,
+        media_type=media,
+        headers={"Content-Disposition": f'inline; filename="{stem}.{fmt}"'},
+    )
 
 
 @router.post(
@@ -42,7 +58,7 @@ def _image(data: bytes, fmt: str) -> Response:
 def transmissibility_figure(req: TransmissibilityFigureRequest, request: Request) -> Response:
     """|Z_i/Z_ref| in dB of the chosen DOFs against road or floor, peaks marked (the
     figure of `seatopt evaluate --plot`). A heavy request."""
-    return _image(figures.transmissibility_figure(req), req.format)
+    return _image(figures.transmissibility_figure(req), req.format, request, "transmissibility")
 
 
 @router.post(
@@ -55,7 +71,7 @@ def ride_figure(req: RideFigureRequest, request: Request, cfg: SettingsDep) -> R
     """The comfort time history of a simulation: head acceleration and its 1 s running
     r.m.s. (Wk), the figure of `seatopt simulate --plot`. A heavy request."""
     comfort.check_simulate(req, cfg)
-    return _image(figures.ride_figure(req), req.format)
+    return _image(figures.ride_figure(req), req.format, request, "ride")
 
 
 @router.get(
@@ -78,4 +94,4 @@ def study_figure(
         raise Conflict(
             f"job {job_id} is a {row.status} {row.kind} job; a figure needs a succeeded study job"
         )
-    return _image(figures.study_figure(row.result, format), format)
+    return _image(figures.study_figure(row.result, format), format, request, "study_methods")
