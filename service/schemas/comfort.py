@@ -23,6 +23,7 @@ from service.schemas.common import (
     WeightingName,
     limit,
     limit_ceiling,
+    limit_note,
 )
 
 __all__ = [
@@ -226,13 +227,27 @@ class SimulateRequest(RequestModel):
     road: RoadIn = Field(default_factory=RoadIn, description="Road class and speed.")
     bump_height: Num = Field(0.05, gt=0, le=0.5, description="Bump height, m.")
     bump_length: Num = Field(0.5, ge=0.01, le=20, description="Bump length, m.")
-    duration: Num = Field(30.0, gt=0, le=600, description="Simulated time, s.")
+    duration: Num = Field(
+        30.0,
+        gt=0,
+        le=600,
+        json_schema_extra=limit_note("max_simulate_samples", "duration x sample_rate"),
+        description="Simulated time, s.",
+    )
     sample_rate: Num = Field(400.0, ge=200, le=5000, description="Sample rate, Hz.")
     method: RoadMethod = Field("harmonics", description="Road generator.")
     seed: Seed = Field(0, description="Road seed.")
     weighting: WeightingName = Field("Wk", description="Weighting of the metrics.")
     daily_duration_h: Num = Field(8.0, gt=0, le=24, description="Daily exposure, h.")
-    decimate: Int = Field(10, ge=1, le=1000, description="Return every n-th sample.")
+    decimate: Int = Field(
+        10,
+        ge=1,
+        le=1000,
+        json_schema_extra=limit_note(
+            "max_response_samples", "duration x sample_rate / decimate (returned samples)"
+        ),
+        description="Return every n-th sample.",
+    )
 
 
 class SimulateResponse(ResponseModel):

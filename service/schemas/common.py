@@ -47,6 +47,8 @@ __all__ = [
     "LIMIT_KEY",
     "limit",
     "limit_ceiling",
+    "limit_note",
+    "LIMIT_NOTE_KEY",
 ]
 
 STRICT = ConfigDict(extra="forbid", allow_inf_nan=False)
@@ -133,6 +135,19 @@ def limit_ceiling(setting: str) -> Any:
         if getattr(m, "le", None) is not None:
             return m.le
     raise ValueError(f"setting {setting} has no upper bound")
+
+
+#: The JSON Schema key of a limit a field takes part in but cannot state as a bound
+#: (a product of fields): the spec's description then states the setting's value.
+LIMIT_NOTE_KEY = "x-seatopt-limit-note"
+
+
+def limit_note(setting: str, what: str) -> dict[str, Any]:
+    """``json_schema_extra`` of a field in a limit on ``what`` (e.g. ``duration x
+    sample_rate``): the spec's description states the setting and its value."""
+    if setting not in Settings.model_fields:
+        raise ValueError(f"no setting {setting}")
+    return {LIMIT_NOTE_KEY: [setting, what]}
 
 
 def limit(setting: str) -> dict[str, Any]:
@@ -244,7 +259,10 @@ class Problem(ResponseModel):
     status: int = Field(description="HTTP status.")
     detail: str = Field(description="What went wrong.")
     errors: list[ProblemField] = Field(
-        default_factory=list, description="Per-field errors (at most SEATOPT_MAX_ERRORS)."
+        default_factory=list,
+        max_length=limit_ceiling("max_errors"),
+        json_schema_extra=limit("max_errors"),
+        description="Per-field errors (at most SEATOPT_MAX_ERRORS, the spec's maxItems).",
     )
 
 

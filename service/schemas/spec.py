@@ -12,9 +12,13 @@ class. :func:`finish` rewrites the document in place:
   the request models still hold plain strings;
 - every remaining inline object, enum or constant inside an ``anyOf`` becomes a
   named component (:data:`INLINE_NAMES`, else ``<Model><Field>``);
-- every field marked with :func:`limit` gets its bound (``maxItems`` or
-  ``maximum``) from the server's :class:`~service.config.Settings`, so a request
-  that passes the spec never fails the server's limit.
+- every field marked with :func:`~service.schemas.common.limit` gets its bound
+  (``maxItems`` or ``maximum``) from the server's :class:`~service.config.Settings`
+  and ``x-seatopt-limit`` naming the variable, so a request that passes the spec
+  never fails the server's limit; a field in a limit no bound can state (a product,
+  :func:`~service.schemas.common.limit_note`) gets the setting's value in its
+  description and ``x-seatopt-limit-note``, and the body limit is in the spec's
+  description.
 """
 
 from __future__ import annotations
@@ -42,7 +46,7 @@ from optim.robust.sweep import Sampler
 from optim.solvers.dispatch import Method
 from service.config import Settings
 from service.schemas.comfort import RoadMethod, SimulationInput
-from service.schemas.common import LIMIT_KEY, Axis, OutputName
+from service.schemas.common import LIMIT_KEY, LIMIT_NOTE_KEY, Axis, OutputName
 from service.schemas.figures import FigureFormat
 from service.schemas.jobs import JobStatus, ProgressUnit
 
@@ -99,6 +103,7 @@ LIMITED: dict[str, str] = {
     "max_grid_points": "maximum",
     "max_solver_seconds": "maximum",
     "max_robust_seconds": "maximum",
+    "max_errors": "maxItems",
 }
 
 
@@ -165,6 +170,15 @@ def _set_bound(node: dict[str, Any], keyword: str, value: Any) -> bool:
 def _apply_limits(spec: dict[str, Any], settings: Settings) -> None:
     for comp, schema in spec["components"]["schemas"].items():
         for prop, sub in schema.get("properties", {}).items():
+            note = sub.pop(LIMIT_NOTE_KEY, None)
+            if note is not None:
+                setting, what = note
+                value = getattr(settings, setting)
+                sub["description"] = (
+                    f"{sub.get('description', '')} {what} at most {value} on this server "
+                    f"(SEATOPT_{setting.upper()}; beyond, a 422 naming it)."
+                ).strip()
+                sub["x-seatopt-limit-note"] = f"SEATOPT_{setting.upper()}"
             name = sub.pop(LIMIT_KEY, None)
             if name is None:
                 continue
@@ -195,4 +209,10 @@ def finish(spec: dict[str, Any], settings: Settings) -> dict[str, Any]:
         }
     _name_inline(spec)
     _apply_limits(spec, settings)
+    info = spec.setdefault("info", {})
+    info["description"] = (
+        f"{info.get('description', '')} Request bodies are at most "
+        f"{settings.max_body_bytes} bytes on this server (SEATOPT_MAX_BODY_BYTES; "
+        "beyond, a 413)."
+    ).strip()
     return spec

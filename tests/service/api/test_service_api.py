@@ -39,7 +39,9 @@ def test_operation_ids_name_the_operation_and_statuses_are_enums(client):
     } <= ids
     assert all(len(op["tags"]) == 1 for item in spec["paths"].values() for op in item.values())
     schemas = spec["components"]["schemas"]
-    assert set(schemas["JobSummary"]["properties"]["status"]["enum"]) == {
+    # shared enums are components (service/schemas/spec.py)
+    status = schemas["JobSummary"]["properties"]["status"]["$ref"].rsplit("/", 1)[1]
+    assert set(schemas[status]["enum"]) == {
         "queued",
         "running",
         "succeeded",
@@ -47,7 +49,8 @@ def test_operation_ids_name_the_operation_and_statuses_are_enums(client):
         "cancelled",
         "interrupted",
     }
-    assert "cancelled" in schemas["OptimiseResponse"]["properties"]["status"]["enum"]
+    solve = schemas["OptimiseResponse"]["properties"]["status"]["$ref"].rsplit("/", 1)[1]
+    assert "cancelled" in schemas[solve]["enum"]
     # typed design and stats: a result's design is a DesignIn, postable as is
     props = schemas["OptimiseResponse"]["properties"]
     assert {"$ref": "#/components/schemas/DesignIn"} in props["design"]["anyOf"]

@@ -226,9 +226,16 @@ def test_the_spec_states_the_server_limits(tmp_path):
         ("OptimiseRequest", "time_limit_s"),
         ("RobustRequest", "time_limit_s"),
         ("ParetoRequest", "time_limit_s"),
+        ("Problem", "errors"),
     } <= found
     for comp, prop, _, value, name in limited:
         assert value == getattr(settings, name), (comp, prop)
+    # limits no bound can state are in the description, with this server's value
+    simulate = spec["components"]["schemas"]["SimulateRequest"]["properties"]
+    assert simulate["duration"]["x-seatopt-limit-note"] == "SEATOPT_MAX_SIMULATE_SAMPLES"
+    assert f"at most {settings.max_simulate_samples} " in simulate["duration"]["description"]
+    assert f"at most {settings.max_response_samples} " in simulate["decimate"]["description"]
+    assert f"at most {settings.max_body_bytes} bytes" in spec["info"]["description"]
     # the committed spec is the default settings'
     committed = __import__("json").loads((ROOT / "openapi" / "openapi.json").read_text())
     defaults = Settings()
@@ -276,3 +283,38 @@ def test_the_docs_state_the_default_limits():
     assert {f"SEATOPT_{n.upper()}" for n in Settings.model_fields} == {f"SEATOPT_{n}" for n in rows}
     assert "2,000,000" not in text and "2 000 000" not in text
     assert "SEATOPT_MAX_SIGNAL_SAMPLES" in text
+
+
+# -- figures and shared enums ------------------------------------------------------------
+
+
+def test_a_figure_is_labelled_with_its_image_type_unless_bytes_are_asked_for(client):
+    body = {"format": "svg", "dofs": ["head"]}
+    r = client.post("/v1/figures/transmissibility", json=body)
+    assert r.headers["content-type"] == "image/svg+xml" and b"<svg" in r.content[:2000]
+    assert r.headers["content-disposition"] == 'inline; filename="transmissibility.svg"'
+    r = client.post(
+        "/v1/figures/transmissibility", json=body, headers={"Accept": "application/octet-stream"}
+    )
+    assert r.headers["content-type"] == "application/octet-stream" and b"<svg" in r.content[:2000]
+    r = client.post(
+        "/v1/figures/transmissibility",
+        json={"format": "png"},
+        headers={"Accept": "image/png, application/octet-stream;q=0.5"},
+    )
+    assert r.headers["content-type"] == "image/png" and r.content.startswith(b"\x89PNG")
+
+
+def test_shared_enums_are_components_with_optims_values_and_requests_hold_plain_strings(client):
+    import typing
+
+    from optim.physics.design import DesignVariable
+    from optim.physics.presets import PresetName
+    from service.schemas.comfort import SimulateRequest
+
+    schemas = client.get("/openapi.json").json()["components"]["schemas"]
+    assert schemas["PresetName"]["enum"] == list(typing.get_args(PresetName))
+    assert schemas["DesignVariable"]["enum"] == list(typing.get_args(DesignVariable))
+    assert schemas["SimulateRequest"]["properties"]["preset"]["$ref"].endswith("/PresetName")
+    req = SimulateRequest.model_validate({"preset": "literature", "input": "bump"})
+    assert type(req.preset) is str and type(req.input) is str
