@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from typing import Literal
 
-from pydantic import Field
+from pydantic import Field, StrictBool
 
 from optim.comfort.exposure import Purpose
 from optim.comfort.metrics import OffsetMode
@@ -202,7 +202,9 @@ class ComfortRequest(RequestModel):
     )
     sample_rate: Num = Field(gt=0, le=1e6, description="Sample rate, Hz (at least 200).")
     weighting: WeightingName = Field("Wk", description="ISO 2631-1 weighting of `signal`.")
-    weighted: bool = Field(False, description="`signal` is already weighted (no offset removal).")
+    weighted: StrictBool = Field(
+        False, description="`signal` is already weighted (no offset removal)."
+    )
     offset: OffsetMode = Field(
         "detrend",
         description="Offset handling before weighting: detrend (remove the "

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from typing import Annotated, Literal
 
-from pydantic import BeforeValidator, Field
+from pydantic import BeforeValidator, Field, StrictBool
 
 from optim.doe.designs import AlphaRule, CubeKind
 from optim.doe.taguchi import SNKind
@@ -162,7 +162,7 @@ class AnovaRequest(RequestModel):
     runs: list[list[Measured]] | None = Field(
         None, description="Runs, one row per run (actual units, or coded)."
     )
-    coded: bool = Field(False, description="Whether `runs` are already coded.")
+    coded: StrictBool = Field(False, description="Whether `runs` are already coded.")
     responses: list[Measured] | None = Field(
         None, description="Measured response per run, its own units."
     )

@@ -8,7 +8,7 @@ from __future__ import annotations
 
 from typing import Annotated, Any, Literal
 
-from pydantic import BaseModel, Field
+from pydantic import BaseModel, Field, StrictBool
 
 import optim
 from optim.problem.constraints import ConstraintSettings
@@ -99,7 +99,7 @@ class PopulationIn(BaseModel):
     quadrature_points: Int = Field(
         8, ge=1, le=MAX_OCCUPANTS - 2, description="Gauss nodes of the body-mass law."
     )
-    extremes: bool = Field(
+    extremes: StrictBool = Field(
         True,
         description="Add the law's lightest and heaviest occupant (weight 0) for the worst case.",
     )
@@ -282,8 +282,8 @@ class RobustRequest(RobustProblemIn):
         description="Wall-time budget of the request, s (at most "
         "SEATOPT_MAX_ROBUST_SECONDS, the spec's maximum).",
     )
-    ga: bool = Field(False, description="Also run the GA baseline on the robust problem.")
-    taguchi: bool = Field(False, description="Also run the crossed-array Taguchi experiment.")
+    ga: StrictBool = Field(False, description="Also run the GA baseline on the robust problem.")
+    taguchi: StrictBool = Field(False, description="Also run the crossed-array Taguchi experiment.")
     ga_pop_size: Int = Field(40, ge=4, le=200, description="GA population.")
     ga_generations: Int = Field(40, ge=1, le=200, description="GA generations.")
 
