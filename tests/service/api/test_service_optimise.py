@@ -14,7 +14,7 @@ def client():
 
 
 def test_nlp_default_request(client):
-    from test_golden_optima import GOLDEN
+    from tests.optim.solvers.test_golden_optima import GOLDEN
 
     r = client.post("/v1/optimise", json={})
     assert r.status_code == 200

@@ -221,7 +221,7 @@ def test_sweep_job_on_dask_matches_the_local_job(dask_jobs, cluster, tmp_path, j
 
 @pytest.mark.parametrize("kind", ["optimise", "robust", "pareto", "study"])
 def test_cancel_a_running_dask_job_stops_it_cooperatively(dask_jobs, kind):
-    from test_service_jobs import LONG_JOBS
+    from tests.service.jobs.test_service_jobs import LONG_JOBS
 
     r = dask_jobs.post("/v1/jobs", json={"kind": kind, "request": LONG_JOBS[kind]})
     job = r.json()
@@ -272,7 +272,7 @@ def test_seatopt_sweep_cli_on_a_scheduler_writes_the_local_table(cluster, tmp_pa
 
 
 def test_the_app_closes_its_dask_client_when_it_stops(cluster, tmp_path, job_app):
-    from test_service_jobs import DOE
+    from tests.service.jobs.test_service_jobs import DOE
 
     with job_app(tmp_path / "j.sqlite3", dask_scheduler=cluster.scheduler_address) as c:
         r = c.post("/v1/jobs", json={"kind": "doe", "request": DOE})
@@ -361,9 +361,8 @@ def test_a_task_whose_api_went_away_stops_computing(cluster):
     """The API holding a job's future disappears (here its client closes; a killed
     API's connection drops the same way): the scheduler releases the task, and the
     computation notices at its next check instead of running on for nobody."""
-    from test_service_jobs import LONG_GA
-
     from service.jobs.dask_executor import DaskExecutor
+    from tests.service.jobs.test_service_jobs import LONG_GA
 
     executor = DaskExecutor(cluster.scheduler_address)
     with distributed.Client(cluster, set_as_default=False) as observer:
@@ -387,7 +386,7 @@ def test_losing_the_scheduler_requeues_running_jobs_and_keeps_new_ones_queued(tm
     """The scheduler dies under a running job: the job goes back to the queue (not
     'cancelled'), jobs submitted meanwhile wait (not 'failed'), and once a
     scheduler and a worker answer again on the same address every job succeeds."""
-    from test_service_jobs import DOE
+    from tests.service.jobs.test_service_jobs import DOE
 
     with _processes(n_workers=1) as (addr, workers, scheduler):
         with job_app(tmp_path / "j.sqlite3", dask_scheduler=addr) as c:
@@ -433,7 +432,7 @@ def test_cancelling_jobs_still_waiting_for_a_worker_thread_releases_them(
     """More jobs than the cluster's 2 worker threads: the 2 computing stop
     cooperatively, the 2 waiting on the scheduler are released at once (they would
     otherwise see the stop only when they start)."""
-    from test_service_jobs import LONG_GA
+    from tests.service.jobs.test_service_jobs import LONG_GA
 
     with (
         job_app(tmp_path / "j.sqlite3", workers=4, dask_scheduler=cluster.scheduler_address) as c,
@@ -471,7 +470,7 @@ def test_cancelling_jobs_still_waiting_for_a_worker_thread_releases_them(
 
 def test_finished_jobs_leave_no_state_on_the_scheduler(dask_jobs, cluster):
     """Each job's progress Variable and stop/started Events are removed when it ends."""
-    from test_service_jobs import DOE
+    from tests.service.jobs.test_service_jobs import DOE
 
     def per_job_state(dask_scheduler):
         events = dask_scheduler.extensions["events"]._events
