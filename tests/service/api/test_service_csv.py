@@ -113,9 +113,16 @@ def test_the_spec_declares_both_media_types(client):
         assert set(content) == {"application/json", "text/csv"}, path
         assert content["text/csv"]["schema"]["type"] == "string"
         assert all(p["in"] == "query" for p in op["parameters"])
+    spec = client.get("/openapi.json").json()
+
+    def enum(schema):  # shared value lists are components ($ref)
+        if "$ref" in schema:
+            schema = spec["components"]["schemas"][schema["$ref"].rsplit("/", 1)[-1]]
+        return schema["enum"]
+
     comfort = {p["name"]: p for p in paths["/v1/comfort"]["post"]["parameters"]}
-    assert "g" in comfort["units"]["schema"]["enum"]
-    assert comfort["weighting"]["schema"]["enum"][0] == "Wk"
+    assert "g" in enum(comfort["units"]["schema"])
+    assert enum(comfort["weighting"]["schema"])[0] == "Wk"
 
 
 def test_anova_of_measured_runs_in_csv(client):
