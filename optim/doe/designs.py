@@ -23,6 +23,7 @@ from optim.errors import InvalidInputError
 from optim.validation import check_finite, check_positive
 
 __all__ = [
+    "ArrayName",
     "Factor",
     "DesignSpace",
     "ccd_alpha",
@@ -626,6 +627,9 @@ _L18 = (
 
 
 #: Available arrays: name -> (runs, levels per column).
+#: Name of an orthogonal array (the keys of :data:`ORTHOGONAL_ARRAYS`, a test checks).
+ArrayName = Literal["L4", "L8", "L9", "L12", "L16", "L18", "L27"]
+
 ORTHOGONAL_ARRAYS: dict[str, tuple[int, tuple[int, ...]]] = {
     "L4": (4, (2,) * 3),
     "L8": (8, (2,) * 7),

@@ -6,7 +6,7 @@ from typing import Annotated, Literal
 
 from pydantic import BeforeValidator, Field, StrictBool
 
-from optim.doe.designs import AlphaRule, CubeKind
+from optim.doe.designs import AlphaRule, ArrayName, CubeKind
 from optim.doe.taguchi import SNKind
 from service.schemas.common import (
     STRICT,
@@ -284,9 +284,7 @@ class TaguchiRequest(RequestModel):
     """Analyse an orthogonal-array experiment."""
 
     model_config = STRICT
-    array: Literal["L4", "L8", "L9", "L12", "L16", "L18", "L27"] = Field(
-        "L8", description="Orthogonal array."
-    )
+    array: ArrayName = Field("L8", description="Orthogonal array.")
     factors: list[TaguchiFactorIn] = Field(min_length=1, description="Factors and levels.")
     responses: list[list[Measured]] | None = Field(
         None, description="Measured responses, one list (replicates) per run."

@@ -30,7 +30,7 @@ from typing import Any
 from optim.comfort.exposure import Purpose
 from optim.comfort.metrics import OffsetMode, Weighting
 from optim.comfort.road import RoadClass
-from optim.doe.designs import AlphaRule, BoundsAt, CCDKind, CubeKind
+from optim.doe.designs import AlphaRule, ArrayName, BoundsAt, CCDKind, CubeKind
 from optim.doe.experiments import DesignKind
 from optim.doe.rsm import Order
 from optim.doe.taguchi import SNKind
@@ -79,6 +79,7 @@ ENUMS: dict[str, Any] = {
     "BoundsAt": BoundsAt,
     "Order": Order,
     "SNKind": SNKind,
+    "OrthogonalArray": ArrayName,
     "OutputName": OutputName,
     "FigureFormat": FigureFormat,
     "JobStatus": JobStatus,

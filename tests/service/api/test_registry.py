@@ -219,6 +219,9 @@ def test_the_schemas_value_lists_are_what_optim_accepts():
     with pytest.raises(optim.InvalidInputError):
         optim.weighting(4.0, "Wz")
     assert set(args(common.SolveStatus)) == set(STATUSES)
+    from optim.doe.designs import ORTHOGONAL_ARRAYS, ArrayName
+
+    assert args(ArrayName) == tuple(ORTHOGONAL_ARRAYS)
     # objective kinds: each builds an Objective
     from service.schemas.optimise import ObjectiveIn
 

@@ -14,6 +14,7 @@ import enum
 import importlib
 import inspect
 import json
+import re
 import subprocess
 import sys
 import time
@@ -122,8 +123,13 @@ def generated(tmp_path_factory):
         text=True,
         timeout=300,
     )
-    # every operation and response is generated (an unknown media type is a warning)
-    assert "WARNING parsing" not in run.stdout + run.stderr, run.stdout + run.stderr
+    # every operation and response is generated (an unknown media type is a warning);
+    # the generator knows no text/csv request body, so the three routes that also take
+    # CSV are generated with their JSON body only (CSV is for curl and the CLI)
+    log = run.stdout + run.stderr
+    warned = re.findall(r"WARNING parsing (\S+ \S+)", log)
+    assert sorted(warned) == ["POST /v1/anova", "POST /v1/comfort", "POST /v1/taguchi"], log
+    assert log.count("Unsupported content type text/csv") == len(warned), log
     sys.path.insert(0, str(root))
     try:
         yield importlib.import_module("seatopt_client"), out
