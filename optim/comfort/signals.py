@@ -14,7 +14,8 @@ Units of an acceleration, written in the header (``z [m/s^2]``, ``z (g)``) or gi
 [`read_signals`][optim.comfort.signals.read_signals] for columns without one, are one of
 [`ACCELERATION_UNITS`][optim.comfort.signals.ACCELERATION_UNITS]: ``m/s^2`` (also written
 ``m/s2``, ``m/s²``, ``m s^-2``, ``m*s^-2``, ``m·s^-2``, ``ms^-2``) or standard gravity ``g``
-(also ``g0``, ``gn``, ``g_n``), spaces ignored and in any case, converted with
+(also ``g0``, ``gn``, ``g_n``) or ``mg`` (a thousandth of it), spaces ignored and in any
+case, converted with
 [`STANDARD_GRAVITY`][optim.comfort.signals.STANDARD_GRAVITY] = 9.80665 m/s^2 (ISO 80000-3).
 Any other unit, or an acceleration with no unit at all, is refused with an
 [`InvalidInputError`][optim.errors.InvalidInputError] naming the column.
@@ -54,6 +55,7 @@ STANDARD_GRAVITY = 9.80665
 ACCELERATION_UNITS: dict[str, float] = {
     **dict.fromkeys(("m/s^2", "m/s2", "m/s²", "ms^-2", "m*s^-2", "m·s^-2"), 1.0),
     **dict.fromkeys(("g", "g0", "gn", "g_n"), STANDARD_GRAVITY),
+    "mg": STANDARD_GRAVITY / 1000,
 }
 
 #: Accepted time units and their factor to s.

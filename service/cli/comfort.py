@@ -2,10 +2,10 @@
 
 from __future__ import annotations
 
+from pathlib import Path
 from typing import Any, get_args
 
 import click
-import numpy as np
 
 from optim.comfort.exposure import Purpose
 from optim.comfort.metrics import OffsetMode, Weighting
@@ -18,7 +18,7 @@ from service.cli.common import (
     validated,
     write_json,
 )
-from service.cli.tables import print_table, read_csv
+from service.cli.tables import print_table
 
 __all__ = ["comfort_command", "comfort_body_from_csv"]
 
@@ -27,42 +27,20 @@ _AXES = ("x", "y", "z")
 
 
 def comfort_body_from_csv(path: str, sample_rate: float | None) -> dict[str, Any]:
-    """The /v1/comfort body of a CSV file: a time column (s) or ``sample_rate``; columns
-    ``x``, ``y``, ``z`` (any of them), or one other column as ``signal``; m/s^2 unless the
-    header says ``[g]`` or ``[mg]``."""
-    csv = read_csv(path)
-    body: dict[str, Any] = {}
-    time = next((n for n in _TIME if n in csv.columns), None)
-    if time is not None:
-        steps = np.diff(csv.columns[time])
-        if len(steps) == 0 or not np.all(steps > 0):
-            raise CliError(f"{path}: the {time!r} column must increase from row to row")
-        rate = 1.0 / float(np.median(steps))
-        if sample_rate is not None and abs(rate - sample_rate) > 1e-6 * sample_rate:
-            raise CliError(
-                f"{path}: the time column says {rate:g} Hz but --sample-rate is "
-                f"{sample_rate:g}: drop one of them"
-            )
-        body["sample_rate"] = rate
-    elif sample_rate is not None:
-        body["sample_rate"] = sample_rate
-    else:
-        raise CliError(
-            f"{path}: no time column ('time' or 't', s): add one or give --sample-rate HZ"
-        )
-    axes = [a for a in _AXES if a in csv.columns]
-    others = [n for n in csv.names if n not in _TIME and n not in _AXES]
-    if axes:
-        for a in axes:
-            body[a] = csv.columns[a].tolist()
-    elif len(others) == 1:
-        body["signal"] = csv.columns[others[0]].tolist()
-    else:
-        raise CliError(
-            f"{path}: expected columns x, y, z (any of them) or one signal column, got "
-            f"{', '.join(csv.names)}: rename the accelerometer's columns"
-        )
-    return body
+    """The /v1/comfort body of a CSV file, read as the API reads a ``text/csv`` body
+    (:func:`service.operations.comfort.comfort_csv_fields`, format
+    :mod:`optim.comfort.signals`): a time column (s) or ``sample_rate``; columns ``x``,
+    ``y``, ``z`` (any of them) or one ``signal``; a column without a unit in m/s^2."""
+    from service.operations.comfort import comfort_csv_fields
+
+    try:
+        raw = Path(path).read_bytes()
+    except OSError as exc:
+        raise CliError(f"{path}: cannot read it ({exc.strerror}): check the path") from None
+    params: dict[str, Any] = {"units": "m/s^2"}
+    if sample_rate is not None:
+        params["sample_rate"] = sample_rate
+    return comfort_csv_fields(raw, params)
 
 
 @click.command(

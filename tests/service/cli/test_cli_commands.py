@@ -113,10 +113,10 @@ def test_comfort_csv_in_g_with_a_time_column_equals_the_json_api(tmp_path, capsy
 @pytest.mark.parametrize(
     ("csv_text", "args", "fix"),
     [
-        ("z [furlong]\n1\n2\n", [], "use one of"),
-        ("z\n1\n2\n3\n", [], "add one or give --sample-rate"),
-        ("time,a,b\n0,1,2\n0.1,1,2\n", [], "rename the accelerometer's columns"),
-        ("time,z\n0,1\n0.1,x\n", [], "must hold 2 numbers"),
+        ("z [furlong]\n1\n2\n", [], "accepted spellings: m/s^2"),
+        ("z\n1\n2\n3\n", [], "expected a time column (t or time) or a sample rate in Hz"),
+        ("time,a,b\n0,1,2\n0.1,1,2\n", [], "expected a column named t or time (s), or x, y, z"),
+        ("time,z\n0,1\n0.1,x\n", [], "expected a finite number at line 3"),
     ],
 )
 def test_comfort_csv_mistakes(tmp_path, capsys, csv_text, args, fix):
@@ -234,3 +234,19 @@ def test_the_watch_summary_is_one_row_per_field():
         ("runs", "[3 items]"),
         ("text", "a ... (2 lines)"),
     ]
+
+
+def test_a_million_sample_record_through_the_cli(
+    million_sample_record, same_comfort_metrics, tmp_path
+):
+    """Acceptance 4 of the CLI issue, the CLI leg: ``seatopt comfort --csv`` of the same
+    three-axis record gives the library's metrics (the JSON and CSV API legs are in
+    tests/service/api/test_service_csv.py)."""
+    import json
+
+    from service.cli.main import main
+
+    path, _ = million_sample_record
+    out = tmp_path / "comfort.json"
+    assert main(["comfort", "--csv", str(path), "--json", str(out)]) == 0
+    same_comfort_metrics(json.loads(out.read_text()))
