@@ -7,6 +7,7 @@ API's 422s; measured responses may come from a CSV file (``--csv``).
 
 from __future__ import annotations
 
+from pathlib import Path
 from typing import Any
 
 import click
@@ -286,7 +287,17 @@ def taguchi_command(request, array, factor, csv_path, evaluate, kind, json_out) 
         body["factors"] = list(factor)
     if evaluate and body.get("evaluate") is None:
         body["evaluate"] = {}
-    if csv_path:
+    if csv_path and not body.get("factors"):
+        # factor columns and replicates, read as the API reads a text/csv body
+        from service.operations.doe import taguchi_csv_fields
+
+        try:
+            raw = Path(csv_path).read_bytes()
+        except OSError as exc:
+            raise CliError(f"{csv_path}: cannot read it ({exc.strerror}): check the path") from None
+        params = {k: body[k] for k in ("array", "kind") if body.get(k)}
+        body.update(taguchi_csv_fields(raw, params))
+    elif csv_path:
         csv = read_csv(csv_path)
         names = {f.get("name", "").lower() for f in body.get("factors", [])}
         reps = [n for n in csv.names if n not in names]

@@ -250,3 +250,40 @@ def test_a_million_sample_record_through_the_cli(
     out = tmp_path / "comfort.json"
     assert main(["comfort", "--csv", str(path), "--json", str(out)]) == 0
     same_comfort_metrics(json.loads(out.read_text()))
+
+
+@pytest.mark.parametrize(
+    "command,query,text",
+    [
+        (
+            ["taguchi", "--array", "L4"],
+            "/v1/taguchi?array=L4",
+            "a,b,y1,y2\n1,10,10.0,10.2\n1,20,9.0,9.1\n2,10,11.0,10.8\n2,20,10.5,10.4\n",
+        ),
+        (
+            ["anova", "--order", "linear", "--coded"],
+            "/v1/anova?order=linear&coded=true",
+            "A,B,y\n-1,-1,3.1\n1,-1,4.2\n-1,1,3.9\n1,1,5.3\n0,0,4.1\n0,0,4.0\n",
+        ),
+    ],
+)
+def test_the_same_csv_gives_the_same_answer_through_the_cli_and_the_api(
+    command, query, text, tmp_path
+):
+    """Files in: the CSV the API takes as text/csv is what `--csv` takes."""
+    import json
+
+    from fastapi.testclient import TestClient
+
+    from service.app import create_app
+    from service.cli.main import main
+    from service.config import Settings
+
+    path, out = tmp_path / "in.csv", tmp_path / "out.json"
+    path.write_text(text)
+    assert main([*command, "--csv", str(path), "--json", str(out)]) == 0
+    app = create_app(Settings(job_db=str(tmp_path / "j.sqlite3"), workers=1))
+    with TestClient(app) as c:
+        r = c.post(query, content=text, headers={"content-type": "text/csv"})
+    assert r.status_code == 200, r.text
+    assert json.loads(out.read_text()) == r.json()  # the same request, the same code path
