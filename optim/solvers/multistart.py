@@ -294,27 +294,33 @@ INTERRUPTED = threading.Event()
 
 
 @contextmanager
-def interrupts_stop_the_solve() -> Iterator[None]:
+def interrupts_stop_the_solve() -> Iterator[list[bool]]:
     """Within it (in the main thread), SIGINT stops the IPOPT solve at its next
-    iteration and :func:`call_ipopt` then raises KeyboardInterrupt.
+    iteration; the yielded list holds True afterwards if that happened, and
+    :func:`call_ipopt` then raises KeyboardInterrupt.
 
     CasADi catches a KeyboardInterrupt raised inside IPOPT's callbacks and lets the
     solve go on, so Ctrl-C would otherwise be lost and a study would finish on a
-    silently shortened solve.
+    silently shortened solve. :data:`INTERRUPTED` is clear outside it.
     """
+    hit: list[bool] = []
     INTERRUPTED.clear()
-    if threading.current_thread() is not threading.main_thread():
-        yield
-        return
+    previous: Any = None
+    installed = False
+    if threading.current_thread() is threading.main_thread():
+        try:
+            previous = signal.signal(signal.SIGINT, lambda signum, frame: INTERRUPTED.set())
+            installed = True
+        except ValueError:  # not allowed here (an embedded interpreter)
+            pass
     try:
-        previous = signal.signal(signal.SIGINT, lambda signum, frame: INTERRUPTED.set())
-    except ValueError:  # not allowed here (an embedded interpreter)
-        yield
-        return
-    try:
-        yield
+        yield hit
     finally:
-        signal.signal(signal.SIGINT, previous)
+        if installed:
+            signal.signal(signal.SIGINT, previous)
+        if INTERRUPTED.is_set():
+            hit.append(True)
+        INTERRUPTED.clear()
 
 
 def call_ipopt(
@@ -330,12 +336,12 @@ def call_ipopt(
     SolverError
         On a CasADi/IPOPT breakdown.
     """
-    with interrupts_stop_the_solve():
+    with interrupts_stop_the_solve() as interrupted:
         try:
             sol = solver(**kw)
         except RuntimeError as exc:  # a CasADi/IPOPT breakdown
             raise SolverError(f"IPOPT failed: {exc}") from exc
-    if INTERRUPTED.is_set():
+    if interrupted:
         raise KeyboardInterrupt
     st = solver.stats()
     evals = sum(

@@ -212,3 +212,8 @@ def test_ctrl_c_during_a_solve_interrupts_it(calibrated):
         timer.cancel()
     assert time.perf_counter() - t0 < 10.0
     assert signal.getsignal(signal.SIGINT) is before
+    # nothing is left over: the next solve runs to its optimum
+    from optim.solvers.multistart import INTERRUPTED
+
+    assert not INTERRUPTED.is_set()
+    assert optim.optimise(problem, "nlp", starts=1, basins=1).status == "optimal"

@@ -235,7 +235,11 @@ def test_every_job_kind_is_submitted_and_watched(server, work, kind):
         (["optimise", "--json", "nowhere/r.json"], EXIT_USAGE, "mkdir -p nowhere"),
         (["evaluate", "--set", "beam_length=4mm"], EXIT_USAGE, "plain number in m"),
         (["evaluate", "--set", "spring_stiffness=20000", "--plot", ""], EXIT_USAGE, "snaps"),
-        (["comfort", "--csv", "missing.csv"], EXIT_USAGE, "path of an existing file"),
+        (
+            ["comfort", "--csv", "missing.csv"],
+            EXIT_USAGE,
+            "cannot read it (No such file or directory): check the path",
+        ),
         (["optimise", "--no-such-option"], EXIT_USAGE, "--help"),
     ],
 )
